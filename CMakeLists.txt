@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.13)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+if(NOT CMAKE_BUILD_TYPE)
+  # deal.II's Debug build is ~30x slower in assembly: default to Release.
+  set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Debug or Release" FORCE)
+endif()
+deal_ii_initialize_cached_variables()
+
+project(softgrain LANGUAGES CXX)
+
+foreach(feature DEAL_II_WITH_TRILINOS DEAL_II_TRILINOS_WITH_SACADO DEAL_II_WITH_P4EST)
+  if(NOT ${feature})
+    message(FATAL_ERROR "softgrain needs deal.II configured with ${feature}")
+  endif()
+endforeach()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+file(GLOB_RECURSE SOFTGRAIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*/*.cc)
+add_library(softgrain_core STATIC ${SOFTGRAIN_SOURCES})
+target_include_directories(softgrain_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(softgrain_core Eigen3::Eigen)
+deal_ii_setup_target(softgrain_core)
+
+add_executable(softgrain source/main.cc)
+target_link_libraries(softgrain softgrain_core)
+deal_ii_setup_target(softgrain)
+
+option(SOFTGRAIN_BUILD_TESTS "Build the test suite" ON)
+option(SOFTGRAIN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+if(SOFTGRAIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SOFTGRAIN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

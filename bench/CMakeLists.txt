@@ -1,0 +1,3 @@
+add_executable(bench_single_body bench_single_body.cc)
+target_link_libraries(bench_single_body softgrain_core)
+deal_ii_setup_target(bench_single_body)

@@ -1,0 +1,213 @@
+#pragma once
+
+#include <softgrain/material/neo_hookean_plane_strain.h>
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace softgrain
+{
+  using namespace dealii;
+
+  enum class Formulation
+  {
+    /// u-p-J, Q_k x DGP_{k-1} x DGP_{k-1}, pressure and dilatation condensed per cell
+    three_field,
+    /// pure displacement Q_k (locks when nearly incompressible)
+    displacement
+  };
+
+  /// Discretisation of one body (prm subsection "Finite element").
+  struct FiniteElementParameters
+  {
+    Formulation  formulation          = Formulation::three_field;
+    unsigned int degree               = 2;
+    unsigned int mapping_degree       = 0; ///< 0: same as the element degree
+    unsigned int extra_quadrature     = 0; ///< Gauss points per direction beyond k+1
+
+    static void
+    declare(ParameterHandler &prm);
+    void
+    parse(ParameterHandler &prm);
+
+    unsigned int
+    effective_mapping_degree() const
+    {
+      return mapping_degree == 0 ? degree : mapping_degree;
+    }
+  };
+
+  /// Dead loads on a body, scaled by a load factor: a body force per reference
+  /// volume and tractions per reference boundary length on boundary ids.
+  template <int dim>
+  struct DeadLoad
+  {
+    const Function<dim> *                               body_force = nullptr;
+    std::map<types::boundary_id, const Function<dim> *> tractions;
+  };
+
+  /// What an assembly found: whether the state is admissible (J > 0 at every
+  /// quadrature point and, for three-field, projected dilatation > 0) and the range of J.
+  struct AssemblyStatus
+  {
+    bool   admissible = true;
+    double min_J      = 1.0;
+    double max_J      = 1.0;
+    /// sum over DoFs of (sum_q (|P| + kappa) |grad N| JxW)^2, square-rooted: the size
+    /// of the terms whose cancellation forms the residual, for its round-off floor
+    double force_scale = 0.0;
+    /// potential energy int psi dV - load_factor f_ext . u (three-field: psi_iso(F) +
+    /// U(J~)); the reduced residual is its negative gradient
+    double energy = 0.0;
+  };
+
+  /// One hyperelastic body on its own Triangulation and DoFHandler (total Lagrangian,
+  /// plane strain). The global unknown is the displacement only: in the three-field
+  /// formulation the dilatation J~ = Pi(det F) and pressure p = Pi(U'(J~)) are L2
+  /// projections onto DGP_{k-1} computed cell by cell from u, so the residual is a
+  /// function of u alone and its exact Jacobian is the statically condensed matrix
+  ///   K = K_uu + G M^-1 H M^-1 G^T      (step-44's condensation, no stored state).
+  /// The pressure/dilatation space is P_{k-1} in real coordinates (complete on curved
+  /// cells, as FE_DGPNonparametric), with monomials of (x - x_cell) / h_cell so that
+  /// the cell mass matrix stays well conditioned far from the origin.
+  template <int dim>
+  class DeformableBody
+  {
+  public:
+    DeformableBody(const FiniteElementParameters &fe_parameters,
+                   const NeoHookeanPlaneStrain &  material);
+    ~DeformableBody();
+
+    Triangulation<dim> &
+    triangulation()
+    {
+      return tria;
+    }
+    const Triangulation<dim> &
+    triangulation() const
+    {
+      return tria;
+    }
+
+    /// Distributes DoFs and allocates the tangent; call after the mesh is made.
+    void
+    setup();
+
+    const DoFHandler<dim> &
+    dof_handler() const
+    {
+      return dofs;
+    }
+    const Mapping<dim> &
+    mapping() const
+    {
+      return *mapping_q;
+    }
+    const FiniteElement<dim> &
+    finite_element() const
+    {
+      return fe;
+    }
+    const NeoHookeanPlaneStrain &
+    material() const
+    {
+      return law;
+    }
+    const FiniteElementParameters &
+    parameters() const
+    {
+      return fe_parameters;
+    }
+
+    /// The hanging-node constraints of the mesh (Dirichlet data is added by solvers).
+    const AffineConstraints<double> &
+    hanging_node_constraints() const
+    {
+      return hanging_nodes;
+    }
+
+    /// The sparsity of the displacement system (for solvers that build matrices).
+    TrilinosWrappers::SparseMatrix &
+    tangent_matrix()
+    {
+      return tangent;
+    }
+
+    Vector<double> &
+    displacement()
+    {
+      return u;
+    }
+    const Vector<double> &
+    displacement() const
+    {
+      return u;
+    }
+
+    /// Assembles, at displacement @p state and load factor @p load_factor:
+    /// - @p internal_force (if given): f_int = int P : grad N, raw (constrained DoFs
+    ///   keep their reaction);
+    /// - @p rhs (if given): load_factor f_ext - f_int distributed with @p constraints,
+    ///   whose inhomogeneities are the wanted increments of constrained DoFs;
+    /// - @p matrix (if given): the tangent, distributed with @p constraints.
+    /// Nothing is written if the state is not admissible.
+    AssemblyStatus
+    assemble(const Vector<double> &           state,
+             const DeadLoad<dim> &            load,
+             double                           load_factor,
+             const AffineConstraints<double> &constraints,
+             TrilinosWrappers::SparseMatrix * matrix,
+             Vector<double> *                 rhs,
+             Vector<double> *                 internal_force) const;
+
+    /// Range of det F over the quadrature points (false if some J <= 0).
+    AssemblyStatus
+    jacobian_range(const Vector<double> &state) const;
+
+    /// Current area/volume: int det F dX.
+    double
+    current_volume(const Vector<double> &state) const;
+
+    /// Reference area/volume.
+    double
+    reference_volume() const;
+
+    /// Writes VTU of displacement, J - 1 and the pressure-like field.
+    void
+    write_vtu(const std::string &filename, const Vector<double> &state) const;
+
+    std::size_t
+    n_dofs() const
+    {
+      return dofs.n_dofs();
+    }
+
+  private:
+    struct CellWorkspace;
+
+    FiniteElementParameters               fe_parameters;
+    NeoHookeanPlaneStrain                 law;
+    Triangulation<dim>                    tria;
+    FESystem<dim>                         fe;
+    unsigned int                          n_pressure_functions; ///< dim of P_{k-1}
+    std::unique_ptr<MappingQ<dim>>        mapping_q;
+    QGauss<dim>                           quadrature;
+    QGauss<dim - 1>                       face_quadrature;
+    DoFHandler<dim>                       dofs;
+    AffineConstraints<double>             hanging_nodes;
+    TrilinosWrappers::SparseMatrix        tangent;
+    Vector<double>                        u;
+  };
+} // namespace softgrain

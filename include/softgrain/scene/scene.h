@@ -1,0 +1,36 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <memory>
+#include <string>
+
+namespace softgrain
+{
+  /// A runnable scene described by a prm file. Constructing a scene parses and checks
+  /// all its input (throwing InputError); run() is the first thing that touches the
+  /// output directory.
+  class Scene
+  {
+  public:
+    virtual ~Scene() = default;
+    virtual void
+    run() = 0;
+  };
+
+  namespace scenes
+  {
+    /// Declares every parameter of every scene (for --print-parameters and parsing).
+    void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /// Builds the scene named by the top-level "Scene" entry: only what it needs.
+    std::unique_ptr<Scene>
+    create(dealii::ParameterHandler &prm);
+
+    /// Declares, reads @p filename (with its includes) and builds the scene; throws
+    /// InputError on any problem with the file.
+    std::unique_ptr<Scene>
+    create_from_file(dealii::ParameterHandler &prm, const std::string &filename);
+  } // namespace scenes
+} // namespace softgrain

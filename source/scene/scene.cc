@@ -1,0 +1,64 @@
+#include <softgrain/base/exceptions.h>
+#include <softgrain/scene/scene.h>
+#include <softgrain/scene/verification_scene.h>
+
+#include <fstream>
+#include <iostream>
+
+namespace softgrain
+{
+  namespace scenes
+  {
+    void
+    declare_parameters(ParameterHandler &prm)
+    {
+      prm.declare_entry("Scene",
+                        "annulus",
+                        Patterns::Selection("annulus|cook_membrane|manufactured_solution"),
+                        "What to run: annulus (exact thick-cylinder solution), "
+                        "cook_membrane (published benchmark), manufactured_solution "
+                        "(convergence rates).");
+      prm.declare_entry("Output directory",
+                        "out",
+                        Patterns::DirectoryName(),
+                        "Folder for statistics.csv, summary.json, convergence.csv and "
+                        "VTU/PVD files; created if missing.");
+      prm.enter_subsection("Output");
+      prm.declare_entry("Write VTU", "false", Patterns::Bool(),
+                        "Write a VTU file per converged step and a PVD index (ParaView), "
+                        "with the displacement and J - 1.");
+      prm.leave_subsection();
+      VerificationScene::declare(prm);
+    }
+
+    std::unique_ptr<Scene>
+    create(ParameterHandler &prm)
+    {
+      return std::make_unique<VerificationScene>(prm, &std::cout);
+    }
+
+    std::unique_ptr<Scene>
+    create_from_file(ParameterHandler &prm, const std::string &filename)
+    {
+      declare_parameters(prm);
+      {
+        std::ifstream probe(filename);
+        if (!probe)
+          throw InputError("cannot read parameter file '" + filename + "'");
+      }
+      try
+        {
+          prm.parse_input(filename, "", false, false);
+        }
+      catch (const InputError &)
+        {
+          throw;
+        }
+      catch (const std::exception &exc)
+        {
+          throw InputError(filename + ": " + exception_message(exc));
+        }
+      return create(prm);
+    }
+  } // namespace scenes
+} // namespace softgrain

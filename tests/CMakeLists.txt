@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# A gtest main that initialises MPI (Trilinos needs it).
+add_library(softgrain_test_main STATIC test_main.cc)
+target_link_libraries(softgrain_test_main softgrain_core GTest::gtest)
+deal_ii_setup_target(softgrain_test_main)
+
+function(softgrain_add_test_executable name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} softgrain_test_main)
+  target_compile_definitions(${name} PRIVATE
+    SOFTGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SOFTGRAIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  deal_ii_setup_target(${name})
+endfunction()
+
+softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc)
+gtest_discover_tests(unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+
+softgrain_add_test_executable(verification_tests regression/test_verification.cc)
+gtest_discover_tests(verification_tests PROPERTIES LABELS "regression" DISCOVERY_TIMEOUT 60)
+
+# command-line behaviour: exit codes, messages, untouched output
+add_test(NAME cli.bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:softgrain>)
+add_test(NAME cli.print_parameters_and_include
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_parameters.sh $<TARGET_FILE:softgrain>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.bad_input cli.print_parameters_and_include PROPERTIES LABELS "cli")
