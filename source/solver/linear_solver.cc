@@ -174,9 +174,12 @@ namespace softgrain
               }
             catch (const std::exception &exc)
               {
+                (void)exc;
                 throw SolverFailure("linear solver " + method_name(settings.method) +
-                                    " did not converge in " +
-                                    std::to_string(control.last_step()) + " iterations");
+                                    " did not reach the relative tolerance " +
+                                    std::to_string(settings.tolerance) + " in " +
+                                    std::to_string(settings.max_iterations) +
+                                    " iterations");
               }
             iterations = control.last_step();
             break;
