@@ -17,8 +17,8 @@ namespace
   /// default as the value (from ParameterHandler's JSON description).
   void
   print_parameter_tree(const boost::property_tree::ptree &tree,
-                       const std::string &                indent,
-                       std::ostream &                     out)
+                       const std::string                 &indent,
+                       std::ostream                      &out)
   {
     for (const auto &[name, node] : tree)
       {
@@ -27,8 +27,8 @@ namespace
             out << indent << "# " << node.get<std::string>("documentation") << "\n"
                 << indent << "# allowed: " << node.get<std::string>("pattern_description")
                 << "\n"
-                << indent << "set " << name << " = " << node.get<std::string>("default_value")
-                << "\n\n";
+                << indent << "set " << name << " = "
+                << node.get<std::string>("default_value") << "\n\n";
           }
         else
           {
@@ -71,7 +71,7 @@ main(int argc, char **argv)
           return 2;
         }
       dealii::ParameterHandler prm;
-      auto scene = softgrain::scenes::create_from_file(prm, argv[1]);
+      auto                     scene = softgrain::scenes::create_from_file(prm, argv[1]);
       scene->run();
     }
   catch (const softgrain::InputError &error)

@@ -6,24 +6,28 @@
 
 namespace softgrain
 {
-  ManufacturedDisplacement::ManufacturedDisplacement(const Field field_, const double amplitude)
-    : Function<2>(2)
-    , field(field_)
-    , alpha(amplitude)
-  {}
+  ManufacturedDisplacement::ManufacturedDisplacement(const Field  field_,
+                                                     const double amplitude)
+      : Function<2>(2)
+      , field(field_)
+      , alpha(amplitude)
+  {
+  }
 
   double
   ManufacturedDisplacement::value(const Point<2> &p, const unsigned int component) const
   {
     const double X = p[0], Y = p[1];
     if (field == Field::general)
-      return component == 0 ? alpha * std::sin(1.3 * X) * std::cos(0.7 * Y) :
-                              alpha * std::cos(0.9 * X) * std::sin(1.1 * Y);
-    return component == 0 ? alpha * std::sin(Y) : alpha * std::sin(X + alpha * std::sin(Y));
+      return component == 0 ? alpha * std::sin(1.3 * X) * std::cos(0.7 * Y)
+                            : alpha * std::cos(0.9 * X) * std::sin(1.1 * Y);
+    return component == 0 ? alpha * std::sin(Y)
+                          : alpha * std::sin(X + alpha * std::sin(Y));
   }
 
   Tensor<1, 2>
-  ManufacturedDisplacement::gradient(const Point<2> &p, const unsigned int component) const
+  ManufacturedDisplacement::gradient(const Point<2>    &p,
+                                     const unsigned int component) const
   {
     const double X = p[0], Y = p[1];
     Tensor<1, 2> g;
@@ -56,7 +60,7 @@ namespace softgrain
   }
 
   Tensor<2, 2>
-  ManufacturedDisplacement::second_derivatives(const Point<2> &   p,
+  ManufacturedDisplacement::second_derivatives(const Point<2>    &p,
                                                const unsigned int component) const
   {
     const double X = p[0], Y = p[1];
@@ -66,13 +70,15 @@ namespace softgrain
         if (component == 0)
           {
             h[0][0] = -alpha * 1.69 * std::sin(1.3 * X) * std::cos(0.7 * Y);
-            h[0][1] = h[1][0] = -alpha * 1.3 * 0.7 * std::cos(1.3 * X) * std::sin(0.7 * Y);
+            h[0][1] = h[1][0] =
+                -alpha * 1.3 * 0.7 * std::cos(1.3 * X) * std::sin(0.7 * Y);
             h[1][1] = -alpha * 0.49 * std::sin(1.3 * X) * std::cos(0.7 * Y);
           }
         else
           {
             h[0][0] = -alpha * 0.81 * std::cos(0.9 * X) * std::sin(1.1 * Y);
-            h[0][1] = h[1][0] = -alpha * 0.9 * 1.1 * std::sin(0.9 * X) * std::cos(1.1 * Y);
+            h[0][1] = h[1][0] =
+                -alpha * 0.9 * 1.1 * std::sin(0.9 * X) * std::cos(1.1 * Y);
             h[1][1] = -alpha * 1.21 * std::cos(0.9 * X) * std::sin(1.1 * Y);
           }
         return h;
@@ -85,8 +91,8 @@ namespace softgrain
         const double ds = alpha * std::cos(Y); // ds/dY
         h[0][0]         = -alpha * std::sin(s);
         h[0][1] = h[1][0] = -alpha * std::sin(s) * ds;
-        h[1][1]           = -alpha * std::sin(s) * ds * ds +
-                  alpha * std::cos(s) * (-alpha * std::sin(Y));
+        h[1][1] =
+            -alpha * std::sin(s) * ds * ds + alpha * std::cos(s) * (-alpha * std::sin(Y));
       }
     return h;
   }
@@ -100,12 +106,13 @@ namespace softgrain
     return G;
   }
 
-  ManufacturedBodyForce::ManufacturedBodyForce(const ManufacturedDisplacement &displacement,
-                                               const NeoHookeanPlaneStrain &   material)
-    : Function<2>(2)
-    , u(displacement)
-    , law(material)
-  {}
+  ManufacturedBodyForce::ManufacturedBodyForce(
+      const ManufacturedDisplacement &displacement, const NeoHookeanPlaneStrain &material)
+      : Function<2>(2)
+      , u(displacement)
+      , law(material)
+  {
+  }
 
   void
   ManufacturedBodyForce::vector_value(const Point<2> &p, Vector<double> &values) const
@@ -116,8 +123,8 @@ namespace softgrain
     Tensor<2, 2> P;
     Tensor<4, 2> A;
     law.stress_and_tangent(F, P, A);
-    const std::array<Tensor<2, 2>, 2> h = {{u.second_derivatives(p, 0),
-                                            u.second_derivatives(p, 1)}};
+    const std::array<Tensor<2, 2>, 2> h = {
+        {u.second_derivatives(p, 0), u.second_derivatives(p, 1)}};
     // (Div P)_i = A_iJkL dF_kL/dX_J = A_iJkL u_k,LJ
     for (unsigned int i = 0; i < 2; ++i)
       {

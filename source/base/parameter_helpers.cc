@@ -37,7 +37,8 @@ namespace softgrain
           {
             end = 0;
           }
-        if (end != item.size() || v < static_cast<long>(min) || v > static_cast<long>(max))
+        if (end != item.size() || v < static_cast<long>(min) ||
+            v > static_cast<long>(max))
           throw InputError("parameter '" + name + "': entry '" + item +
                            "' is not an integer in [" + std::to_string(min) + ", " +
                            std::to_string(max) + "]");

@@ -44,8 +44,8 @@ namespace softgrain
   FiniteElementParameters::parse(ParameterHandler &prm)
   {
     prm.enter_subsection("Finite element");
-    formulation = prm.get("Formulation") == "three-field" ? Formulation::three_field :
-                                                            Formulation::displacement;
+    formulation      = prm.get("Formulation") == "three-field" ? Formulation::three_field
+                                                               : Formulation::displacement;
     degree           = prm.get_integer("Polynomial degree");
     mapping_degree   = prm.get_integer("Mapping degree");
     extra_quadrature = prm.get_integer("Extra quadrature points");
@@ -55,13 +55,13 @@ namespace softgrain
   namespace
   {
     /// J - 1 at the output points, from the displacement gradient.
-    template <int dim>
-    class VolumetricStrain : public DataPostprocessorScalar<dim>
+    template <int dim> class VolumetricStrain : public DataPostprocessorScalar<dim>
     {
     public:
       VolumetricStrain()
-        : DataPostprocessorScalar<dim>("J_minus_1", update_gradients)
-      {}
+          : DataPostprocessorScalar<dim>("J_minus_1", update_gradients)
+      {
+      }
 
       void
       evaluate_vector_field(const DataPostprocessorInputs::Vector<dim> &inputs,
@@ -81,23 +81,22 @@ namespace softgrain
 
   template <int dim>
   DeformableBody<dim>::DeformableBody(const FiniteElementParameters &parameters,
-                                      const NeoHookeanPlaneStrain &  material)
-    : fe_parameters(parameters)
-    , law(material)
-    , fe(FE_Q<dim>(parameters.degree), dim)
-    , mapping_q(std::make_unique<MappingQ<dim>>(parameters.effective_mapping_degree()))
-    , quadrature(parameters.degree + 1 + parameters.extra_quadrature)
-    , face_quadrature(parameters.degree + 1 + parameters.extra_quadrature)
-    , dofs(tria)
+                                      const NeoHookeanPlaneStrain   &material)
+      : fe_parameters(parameters)
+      , law(material)
+      , fe(FE_Q<dim>(parameters.degree), dim)
+      , mapping_q(std::make_unique<MappingQ<dim>>(parameters.effective_mapping_degree()))
+      , quadrature(parameters.degree + 1 + parameters.extra_quadrature)
+      , face_quadrature(parameters.degree + 1 + parameters.extra_quadrature)
+      , dofs(tria)
   {
     static_assert(dim == 2, "the plane-strain law is two-dimensional");
-    n_pressure_functions = parameters.formulation == Formulation::three_field ?
-                             parameters.degree * (parameters.degree + 1) / 2 :
-                             0;
+    n_pressure_functions = parameters.formulation == Formulation::three_field
+                               ? parameters.degree * (parameters.degree + 1) / 2
+                               : 0;
   }
 
-  template <int dim>
-  DeformableBody<dim>::~DeformableBody()
+  template <int dim> DeformableBody<dim>::~DeformableBody()
   {
     dofs.clear();
   }
@@ -118,40 +117,40 @@ namespace softgrain
 
   template <int dim>
   AssemblyStatus
-  DeformableBody<dim>::assemble(const Vector<double> &           state,
-                                const DeadLoad<dim> &            load,
+  DeformableBody<dim>::assemble(const Vector<double>            &state,
+                                const DeadLoad<dim>             &load,
                                 const double                     load_factor,
                                 const AffineConstraints<double> &constraints,
-                                TrilinosWrappers::SparseMatrix * matrix,
-                                Vector<double> *                 rhs,
-                                Vector<double> *                 internal_force) const
+                                TrilinosWrappers::SparseMatrix  *matrix,
+                                Vector<double>                  *rhs,
+                                Vector<double>                  *internal_force) const
   {
     const bool three_field = fe_parameters.formulation == Formulation::three_field;
     const bool need_matrix =
-      matrix != nullptr || (rhs != nullptr && constraints.has_inhomogeneities());
+        matrix != nullptr || (rhs != nullptr && constraints.has_inhomogeneities());
 
-    FEValues<dim> fe_values(*mapping_q,
+    FEValues<dim>     fe_values(*mapping_q,
                             fe,
                             quadrature,
                             update_values | update_gradients | update_JxW_values |
-                              update_quadrature_points);
+                                update_quadrature_points);
     FEFaceValues<dim> fe_face_values(*mapping_q,
                                      fe,
                                      face_quadrature,
                                      update_values | update_JxW_values |
-                                       update_quadrature_points);
+                                         update_quadrature_points);
 
     const unsigned int n_u = fe.n_dofs_per_cell();
     const unsigned int n_p = n_pressure_functions;
     // pressure shape values N_p(a, q): monomials xi^i eta^j, i + j <= k - 1
     FullMatrix<double> N_p(n_p, quadrature.size());
     const unsigned int p_degree = fe_parameters.degree - 1;
-    const unsigned int n_q = quadrature.size();
+    const unsigned int n_q      = quadrature.size();
 
     FullMatrix<double> cell_matrix(n_u, n_u), G(n_u, n_p), M(n_p, n_p), M_inv(n_p, n_p),
-      H(n_p, n_p), B(n_p, n_p), GB(n_u, n_p), tmp(n_p, n_p);
-    Vector<double> cell_internal(n_u), cell_scale(n_u), cell_rhs(n_u), b_J(n_p), b_p(n_p), J_coef(n_p),
-      p_coef(n_p);
+        H(n_p, n_p), B(n_p, n_p), GB(n_u, n_p), tmp(n_p, n_p);
+    Vector<double> cell_internal(n_u), cell_scale(n_u), cell_rhs(n_u), b_J(n_p), b_p(n_p),
+        J_coef(n_p), p_coef(n_p);
     std::vector<types::global_dof_index> local_dofs(n_u);
     std::vector<Tensor<2, dim>>          grad_u(n_q);
     std::vector<double>                  J(n_q), J_tilde(n_q), p(n_q);
@@ -202,12 +201,13 @@ namespace softgrain
               const double     h      = cell->diameter();
               for (unsigned int q = 0; q < n_q; ++q)
                 {
-                  const Point<dim> x  = fe_values.quadrature_point(q);
-                  const double     xi = (x[0] - center[0]) / h, eta = (x[1] - center[1]) / h;
-                  unsigned int     a  = 0;
+                  const Point<dim> x = fe_values.quadrature_point(q);
+                  const double xi = (x[0] - center[0]) / h, eta = (x[1] - center[1]) / h;
+                  unsigned int a = 0;
                   for (unsigned int total = 0; total <= p_degree; ++total)
                     for (unsigned int j = 0; j <= total; ++j)
-                      N_p(a++, q) = std::pow(xi, double(total - j)) * std::pow(eta, double(j));
+                      N_p(a++, q) =
+                          std::pow(xi, double(total - j)) * std::pow(eta, double(j));
                 }
             }
             M   = 0;
@@ -272,8 +272,8 @@ namespace softgrain
 
             const double JxW = fe_values.JxW(q);
             status.energy += (three_field ? law.isochoric_energy(F[q]) +
-                                              law.volumetric_energy(J_tilde[q]) :
-                                            law.energy(F[q])) *
+                                                law.volumetric_energy(J_tilde[q])
+                                          : law.energy(F[q])) *
                              JxW;
             Tensor<2, dim> JF_iT;
             if (three_field)
@@ -307,11 +307,13 @@ namespace softgrain
             if (need_matrix)
               for (unsigned int i = 0; i < n_u; ++i)
                 for (unsigned int j = 0; j <= i; ++j)
-                  cell_matrix(i, j) += A_grad[i][component[j]] * fe_values.shape_grad(j, q);
+                  cell_matrix(i, j) +=
+                      A_grad[i][component[j]] * fe_values.shape_grad(j, q);
 
             if (load.body_force != nullptr)
               {
-                load.body_force->vector_value(fe_values.quadrature_point(q), force_values);
+                load.body_force->vector_value(fe_values.quadrature_point(q),
+                                              force_values);
                 for (unsigned int i = 0; i < n_u; ++i)
                   cell_rhs(i) += load_factor * force_values(component[i]) *
                                  fe_values.shape_value(i, q) * JxW;
@@ -359,8 +361,8 @@ namespace softgrain
         if (internal_force)
           internal_force->add(local_dofs, cell_internal);
         if (matrix && rhs)
-          constraints.distribute_local_to_global(cell_matrix, cell_rhs, local_dofs, *matrix,
-                                                 *rhs);
+          constraints.distribute_local_to_global(
+              cell_matrix, cell_rhs, local_dofs, *matrix, *rhs);
         else if (matrix)
           constraints.distribute_local_to_global(cell_matrix, local_dofs, *matrix);
         else if (rhs)
@@ -403,7 +405,8 @@ namespace softgrain
   double
   DeformableBody<dim>::current_volume(const Vector<double> &state) const
   {
-    FEValues<dim> fe_values(*mapping_q, fe, quadrature, update_gradients | update_JxW_values);
+    FEValues<dim> fe_values(
+        *mapping_q, fe, quadrature, update_gradients | update_JxW_values);
     std::vector<Tensor<2, dim>> grad_u(quadrature.size());
     double                      volume = 0;
     for (const auto &cell : dofs.active_cell_iterators())
@@ -430,19 +433,21 @@ namespace softgrain
 
   template <int dim>
   void
-  DeformableBody<dim>::write_vtu(const std::string &filename, const Vector<double> &state) const
+  DeformableBody<dim>::write_vtu(const std::string    &filename,
+                                 const Vector<double> &state) const
   {
     VolumetricStrain<dim> volumetric_strain;
     DataOut<dim>          data_out;
     data_out.attach_dof_handler(dofs);
     std::vector<DataComponentInterpretation::DataComponentInterpretation> interpretation(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
+        dim, DataComponentInterpretation::component_is_part_of_vector);
     data_out.add_data_vector(state,
                              std::vector<std::string>(dim, "displacement"),
                              DataOut<dim>::type_dof_data,
                              interpretation);
     data_out.add_data_vector(state, volumetric_strain);
-    data_out.build_patches(*mapping_q, fe_parameters.degree, DataOut<dim>::curved_inner_cells);
+    data_out.build_patches(
+        *mapping_q, fe_parameters.degree, DataOut<dim>::curved_inner_cells);
     std::ofstream out(filename);
     data_out.write_vtu(out);
     if (!out)

@@ -7,8 +7,9 @@
 namespace softgrain
 {
   CsvTable::CsvTable(std::vector<std::string> column_names)
-    : names(std::move(column_names))
-  {}
+      : names(std::move(column_names))
+  {
+  }
 
   void
   CsvTable::new_row()

@@ -8,8 +8,9 @@
 namespace softgrain
 {
   OutputDirectory::OutputDirectory(const std::string &path)
-    : directory(path.empty() ? std::string(".") : path)
-  {}
+      : directory(path.empty() ? std::string(".") : path)
+  {
+  }
 
   void
   OutputDirectory::create() const

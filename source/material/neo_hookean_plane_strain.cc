@@ -43,9 +43,10 @@ namespace softgrain
 
   NeoHookeanPlaneStrain::NeoHookeanPlaneStrain(const double shear_modulus,
                                                const double bulk_modulus)
-    : mu(shear_modulus)
-    , kappa(bulk_modulus)
-  {}
+      : mu(shear_modulus)
+      , kappa(bulk_modulus)
+  {
+  }
 
   double
   NeoHookeanPlaneStrain::poisson_ratio_from_bulk_to_shear_ratio(const double ratio)
@@ -57,8 +58,9 @@ namespace softgrain
   NeoHookeanPlaneStrain::from_young_poisson(const double young_modulus,
                                             const double poisson_ratio)
   {
-    const double mu    = young_modulus / (2.0 * (1.0 + poisson_ratio));
-    const double kappa = 2.0 * mu * (1.0 + poisson_ratio) / (3.0 * (1.0 - 2.0 * poisson_ratio));
+    const double mu = young_modulus / (2.0 * (1.0 + poisson_ratio));
+    const double kappa =
+        2.0 * mu * (1.0 + poisson_ratio) / (3.0 * (1.0 - 2.0 * poisson_ratio));
     return NeoHookeanPlaneStrain(mu, kappa);
   }
 
@@ -68,7 +70,7 @@ namespace softgrain
     if (parameters.bulk_to_shear_ratio > 0.0)
       {
         const double nu =
-          poisson_ratio_from_bulk_to_shear_ratio(parameters.bulk_to_shear_ratio);
+            poisson_ratio_from_bulk_to_shear_ratio(parameters.bulk_to_shear_ratio);
         const double mu = parameters.young_modulus / (2.0 * (1.0 + nu));
         return NeoHookeanPlaneStrain(mu, parameters.bulk_to_shear_ratio * mu);
       }
@@ -77,8 +79,8 @@ namespace softgrain
 
   void
   NeoHookeanPlaneStrain::isochoric_stress_and_tangent(const Tensor<2, 2> &F,
-                                                      Tensor<2, 2> &      P,
-                                                      Tensor<4, 2> &      A) const
+                                                      Tensor<2, 2>       &P,
+                                                      Tensor<4, 2>       &A) const
   {
     const double       J     = determinant(F);
     const Tensor<2, 2> F_iT  = transpose(invert(F));
@@ -91,18 +93,18 @@ namespace softgrain
       for (unsigned int j = 0; j < 2; ++j)
         for (unsigned int k = 0; k < 2; ++k)
           for (unsigned int l = 0; l < 2; ++l)
-            A[i][j][k][l] =
-              scale * ((i == k && j == l ? 1.0 : 0.0) - 2.0 / 3.0 * F[i][j] * F_iT[k][l] -
-                       2.0 / 3.0 * F_iT[i][j] * F[k][l] +
-                       2.0 / 9.0 * I1 * F_iT[i][j] * F_iT[k][l] +
-                       I1 / 3.0 * F_iT[i][l] * F_iT[k][j]);
+            A[i][j][k][l] = scale * ((i == k && j == l ? 1.0 : 0.0) -
+                                     2.0 / 3.0 * F[i][j] * F_iT[k][l] -
+                                     2.0 / 3.0 * F_iT[i][j] * F[k][l] +
+                                     2.0 / 9.0 * I1 * F_iT[i][j] * F_iT[k][l] +
+                                     I1 / 3.0 * F_iT[i][l] * F_iT[k][j]);
   }
 
   void
   NeoHookeanPlaneStrain::add_pressure_stress_and_tangent(const Tensor<2, 2> &F,
                                                          const double        p,
-                                                         Tensor<2, 2> &      P,
-                                                         Tensor<4, 2> &      A)
+                                                         Tensor<2, 2>       &P,
+                                                         Tensor<4, 2>       &A)
   {
     const double       J    = determinant(F);
     const Tensor<2, 2> F_iT = transpose(invert(F));
@@ -117,8 +119,8 @@ namespace softgrain
 
   void
   NeoHookeanPlaneStrain::stress_and_tangent(const Tensor<2, 2> &F,
-                                            Tensor<2, 2> &      P,
-                                            Tensor<4, 2> &      A) const
+                                            Tensor<2, 2>       &P,
+                                            Tensor<4, 2>       &A) const
   {
     isochoric_stress_and_tangent(F, P, A);
     const double J = determinant(F);

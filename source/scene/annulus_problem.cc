@@ -17,9 +17,10 @@ namespace softgrain
     {
     public:
       explicit RadialStretch(const double lambda)
-        : Function<2>(2)
-        , lambda(lambda)
-      {}
+          : Function<2>(2)
+          , lambda(lambda)
+      {
+      }
       double
       value(const Point<2> &p, const unsigned int c) const override
       {
@@ -35,9 +36,10 @@ namespace softgrain
     {
     public:
       AnnulusExact(const double A, const double a)
-        : Function<2>(2)
-        , shift(a * a - A * A)
-      {}
+          : Function<2>(2)
+          , shift(a * a - A * A)
+      {
+      }
       double
       value(const Point<2> &p, const unsigned int c) const override
       {
@@ -66,8 +68,9 @@ namespace softgrain
     {
     public:
       RadialUnit()
-        : Function<2>(2)
-      {}
+          : Function<2>(2)
+      {
+      }
       double
       value(const Point<2> &p, const unsigned int c) const override
       {
@@ -80,11 +83,17 @@ namespace softgrain
   AnnulusProblem::Parameters::declare(ParameterHandler &prm)
   {
     prm.enter_subsection("Annulus");
-    prm.declare_entry("Inner radius", "1", Patterns::Double(1e-6, 1e6),
+    prm.declare_entry("Inner radius",
+                      "1",
+                      Patterns::Double(1e-6, 1e6),
                       "Reference inner radius A [length].");
-    prm.declare_entry("Outer radius", "2", Patterns::Double(1e-6, 1e6),
+    prm.declare_entry("Outer radius",
+                      "2",
+                      Patterns::Double(1e-6, 1e6),
                       "Reference outer radius B [length], B > A.");
-    prm.declare_entry("Inner stretch", "1.5", Patterns::Double(0.05, 10),
+    prm.declare_entry("Inner stretch",
+                      "1.5",
+                      Patterns::Double(0.05, 10),
                       "lambda_a = a/A, the prescribed stretch of the inner radius [-]; "
                       "< 1 compresses towards cavity closure.");
     prm.leave_subsection();
@@ -101,31 +110,31 @@ namespace softgrain
     if (!(outer_radius > inner_radius))
       throw InputError("parameter 'Annulus/Outer radius': must be larger than "
                        "'Annulus/Inner radius'");
-    const double lb2 = 1.0 + (inner_stretch * inner_stretch - 1.0) *
-                               inner_radius * inner_radius / (outer_radius * outer_radius);
+    const double lb2 = 1.0 + (inner_stretch * inner_stretch - 1.0) * inner_radius *
+                                 inner_radius / (outer_radius * outer_radius);
     if (!(lb2 > 0))
       throw InputError("parameter 'Annulus/Inner stretch': closes the annulus "
                        "(lambda_b^2 <= 0)");
   }
 
-  AnnulusProblem::AnnulusProblem(const Parameters &parameters,
+  AnnulusProblem::AnnulusProblem(const Parameters            &parameters,
                                  const NeoHookeanPlaneStrain &material)
-    : settings(parameters)
-    , law(material)
-    , inner_motion(std::make_unique<RadialStretch>(parameters.inner_stretch))
-    , exact(std::make_unique<AnnulusExact>(parameters.inner_radius,
-                                           parameters.inner_stretch *
-                                             parameters.inner_radius))
-    , zero(std::make_unique<Functions::ZeroFunction<2>>(2))
-  {}
+      : settings(parameters)
+      , law(material)
+      , inner_motion(std::make_unique<RadialStretch>(parameters.inner_stretch))
+      , exact(std::make_unique<AnnulusExact>(
+            parameters.inner_radius, parameters.inner_stretch * parameters.inner_radius))
+      , zero(std::make_unique<Functions::ZeroFunction<2>>(2))
+  {
+  }
 
   AnnulusProblem::~AnnulusProblem() = default;
 
   void
   AnnulusProblem::make_mesh(Triangulation<2> &tria, const unsigned int refinement) const
   {
-    body_meshes::quarter_annulus(tria, settings.inner_radius, settings.outer_radius,
-                                 refinement);
+    body_meshes::quarter_annulus(
+        tria, settings.inner_radius, settings.outer_radius, refinement);
   }
 
   std::vector<DirichletCondition<2>>
@@ -140,14 +149,14 @@ namespace softgrain
   double
   AnnulusProblem::quantity(const DeformableBody<2> &body) const
   {
-    Vector<double> f_int(body.n_dofs());
+    Vector<double>            f_int(body.n_dofs());
     AffineConstraints<double> none;
     none.close();
     body.assemble(body.displacement(), {}, 0.0, none, nullptr, nullptr, &f_int);
     Vector<double> radial(body.n_dofs());
     VectorTools::interpolate(body.mapping(), body.dof_handler(), RadialUnit(), radial);
     const IndexSet inner =
-      DoFTools::extract_boundary_dofs(body.dof_handler(), ComponentMask(2, true), {0});
+        DoFTools::extract_boundary_dofs(body.dof_handler(), ComponentMask(2, true), {0});
     double work = 0;
     for (const auto i : inner)
       work += f_int(i) * radial(i);
@@ -157,18 +166,20 @@ namespace softgrain
   }
 
   double
-  AnnulusProblem::exact_inner_pressure_over_mu(const double A, const double B,
+  AnnulusProblem::exact_inner_pressure_over_mu(const double A,
+                                               const double B,
                                                const double lambda_a)
   {
     const double lb2 = 1.0 + (lambda_a * lambda_a - 1.0) * A * A / (B * B);
-    return std::log(lambda_a / std::sqrt(lb2)) + 0.5 * (1.0 / lb2 - 1.0 / (lambda_a * lambda_a));
+    return std::log(lambda_a / std::sqrt(lb2)) +
+           0.5 * (1.0 / lb2 - 1.0 / (lambda_a * lambda_a));
   }
 
   double
   AnnulusProblem::reference_quantity() const
   {
-    return exact_inner_pressure_over_mu(settings.inner_radius, settings.outer_radius,
-                                        settings.inner_stretch);
+    return exact_inner_pressure_over_mu(
+        settings.inner_radius, settings.outer_radius, settings.inner_stretch);
   }
 
   const Function<2> *
@@ -178,7 +189,8 @@ namespace softgrain
   }
 
   void
-  AnnulusProblem::add_to_summary(const DeformableBody<2> &, const double q,
+  AnnulusProblem::add_to_summary(const DeformableBody<2> &,
+                                 const double q,
                                  JsonSummary &summary) const
   {
     const double exact_value = reference_quantity();

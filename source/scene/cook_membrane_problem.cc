@@ -10,10 +10,14 @@ namespace softgrain
   CookMembraneProblem::Parameters::declare(ParameterHandler &prm)
   {
     prm.enter_subsection("Cook membrane");
-    prm.declare_entry("Total load", "100", Patterns::Double(-1e9, 1e9),
+    prm.declare_entry("Total load",
+                      "100",
+                      Patterns::Double(-1e9, 1e9),
                       "Total vertical dead load on the right edge [force per unit "
                       "thickness], spread uniformly over its 16 units of length.");
-    prm.declare_entry("Reference tip displacement", "6.9083", Patterns::Double(-1e9, 1e9),
+    prm.declare_entry("Reference tip displacement",
+                      "6.9083",
+                      Patterns::Double(-1e9, 1e9),
                       "Published converged vertical displacement of (48,60) [length] "
                       "for the defaults (E = 240.565, nu = 0.4999, load 100).");
     prm.leave_subsection();
@@ -29,16 +33,18 @@ namespace softgrain
   }
 
   CookMembraneProblem::CookMembraneProblem(const Parameters &parameters)
-    : settings(parameters)
-    , zero(std::make_unique<Functions::ZeroFunction<2>>(2))
-    , traction(std::make_unique<Functions::ConstantFunction<2>>(
-        std::vector<double>{0.0, parameters.total_load / 16.0}))
-  {}
+      : settings(parameters)
+      , zero(std::make_unique<Functions::ZeroFunction<2>>(2))
+      , traction(std::make_unique<Functions::ConstantFunction<2>>(
+            std::vector<double>{0.0, parameters.total_load / 16.0}))
+  {
+  }
 
   CookMembraneProblem::~CookMembraneProblem() = default;
 
   void
-  CookMembraneProblem::make_mesh(Triangulation<2> &tria, const unsigned int refinement) const
+  CookMembraneProblem::make_mesh(Triangulation<2>  &tria,
+                                 const unsigned int refinement) const
   {
     body_meshes::cook_membrane(tria, refinement);
   }
@@ -61,8 +67,11 @@ namespace softgrain
   CookMembraneProblem::quantity(const DeformableBody<2> &body) const
   {
     Vector<double> value(2);
-    VectorTools::point_value(body.mapping(), body.dof_handler(), body.displacement(),
-                             Point<2>(48.0, 60.0), value);
+    VectorTools::point_value(body.mapping(),
+                             body.dof_handler(),
+                             body.displacement(),
+                             Point<2>(48.0, 60.0),
+                             value);
     return value(1);
   }
 } // namespace softgrain

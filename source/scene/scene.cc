@@ -12,19 +12,22 @@ namespace softgrain
     void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Scene",
-                        "annulus",
-                        Patterns::Selection("annulus|cook_membrane|manufactured_solution"),
-                        "What to run: annulus (exact thick-cylinder solution), "
-                        "cook_membrane (published benchmark), manufactured_solution "
-                        "(convergence rates).");
+      prm.declare_entry(
+          "Scene",
+          "annulus",
+          Patterns::Selection("annulus|cook_membrane|manufactured_solution"),
+          "What to run: annulus (exact thick-cylinder solution), "
+          "cook_membrane (published benchmark), manufactured_solution "
+          "(convergence rates).");
       prm.declare_entry("Output directory",
                         "out",
                         Patterns::DirectoryName(),
                         "Folder for statistics.csv, summary.json, convergence.csv and "
                         "VTU/PVD files; created if missing.");
       prm.enter_subsection("Output");
-      prm.declare_entry("Write VTU", "false", Patterns::Bool(),
+      prm.declare_entry("Write VTU",
+                        "false",
+                        Patterns::Bool(),
                         "Write a VTU file per converged step and a PVD index (ParaView), "
                         "with the displacement and J - 1.");
       prm.leave_subsection();

@@ -17,7 +17,8 @@ namespace softgrain
     }
 
     std::unique_ptr<VerificationProblem>
-    create(const std::string &scene, ParameterHandler &prm,
+    create(const std::string           &scene,
+           ParameterHandler            &prm,
            const NeoHookeanPlaneStrain &material)
     {
       if (scene == "annulus")

@@ -20,19 +20,29 @@ namespace softgrain
   VerificationScene::declare(ParameterHandler &prm)
   {
     prm.enter_subsection("Mesh");
-    prm.declare_entry("Global refinement", "2", Patterns::Integer(0, 10),
+    prm.declare_entry("Global refinement",
+                      "2",
+                      Patterns::Integer(0, 10),
                       "Uniform refinements of the scene's coarse mesh [-].");
-    prm.declare_entry("Maximum DoFs", "2000000", Patterns::Double(1, 1e9),
+    prm.declare_entry("Maximum DoFs",
+                      "2000000",
+                      Patterns::Double(1, 1e9),
                       "Largest displacement system a run may build [-]; larger requests "
                       "are refused before anything is written.");
     prm.leave_subsection();
     prm.enter_subsection("Refinement study");
-    prm.declare_entry("Enabled", "false", Patterns::Bool(),
+    prm.declare_entry("Enabled",
+                      "false",
+                      Patterns::Bool(),
                       "Run every (degree, refinement) pair and write convergence.csv "
                       "instead of a single run.");
-    prm.declare_entry("Degrees", "1,2,3,4", Patterns::List(Patterns::Integer(1, 4)),
+    prm.declare_entry("Degrees",
+                      "1,2,3,4",
+                      Patterns::List(Patterns::Integer(1, 4)),
                       "Element degrees k of the study [-].");
-    prm.declare_entry("Refinements", "0,1,2,3", Patterns::List(Patterns::Integer(0, 10)),
+    prm.declare_entry("Refinements",
+                      "0,1,2,3",
+                      Patterns::List(Patterns::Integer(0, 10)),
                       "Refinement levels of the study [-], for every degree.");
     prm.leave_subsection();
     FiniteElementParameters::declare(prm);
@@ -42,10 +52,10 @@ namespace softgrain
   }
 
   VerificationScene::VerificationScene(ParameterHandler &prm, std::ostream *log_stream)
-    : scene_name(prm.get("Scene"))
-    , output(prm.get("Output directory"))
-    , law(1, 1)
-    , log(log_stream)
+      : scene_name(prm.get("Scene"))
+      , output(prm.get("Output directory"))
+      , law(1, 1)
+      , log(log_stream)
   {
     prm.enter_subsection("Output");
     write_vtu = prm.get_bool("Write VTU");
@@ -65,9 +75,9 @@ namespace softgrain
     prm.enter_subsection("Refinement study");
     const bool enabled = prm.get_bool("Enabled");
     const auto degrees =
-      parse_unsigned_list(prm.get("Degrees"), "Refinement study/Degrees", 1, 4);
-    const auto levels =
-      parse_unsigned_list(prm.get("Refinements"), "Refinement study/Refinements", 0, 10);
+        parse_unsigned_list(prm.get("Degrees"), "Refinement study/Degrees", 1, 4);
+    const auto levels = parse_unsigned_list(
+        prm.get("Refinements"), "Refinement study/Refinements", 0, 10);
     prm.leave_subsection();
     if (enabled)
       for (const unsigned int k : degrees)
@@ -119,9 +129,15 @@ namespace softgrain
     result.cells = body.triangulation().n_active_cells();
     result.dofs  = body.n_dofs();
 
-    CsvTable statistics({"step", "load_factor", "newton_iterations", "line_search_halvings",
-                         "normalised_residual", "J_min", "J_max", "cuts",
-                         problem->quantity_name()});
+    CsvTable                                    statistics({"step",
+                                                            "load_factor",
+                                                            "newton_iterations",
+                                                            "line_search_halvings",
+                                                            "normalised_residual",
+                                                            "J_min",
+                                                            "J_max",
+                                                            "cuts",
+                                                            problem->quantity_name()});
     std::vector<std::pair<double, std::string>> vtu_files;
     double                                      output_seconds = 0;
 
@@ -146,7 +162,8 @@ namespace softgrain
       if (write_vtu)
         {
           std::ostringstream name;
-          name << "solution-" << std::setw(4) << std::setfill('0') << report.step << ".vtu";
+          name << "solution-" << std::setw(4) << std::setfill('0') << report.step
+               << ".vtu";
           body.write_vtu(output.file(name.str()), body.displacement());
           vtu_files.emplace_back(report.load_factor, name.str());
           std::ostringstream pvd;
@@ -160,10 +177,10 @@ namespace softgrain
     result.quantity  = problem->quantity(body);
     result.reference = problem->reference_quantity();
     if (std::isfinite(result.reference))
-      result.error_quantity = result.reference != 0.0 ?
-                                std::abs(result.quantity - result.reference) /
-                                  std::abs(result.reference) :
-                                std::abs(result.quantity - result.reference);
+      result.error_quantity =
+          result.reference != 0.0
+              ? std::abs(result.quantity - result.reference) / std::abs(result.reference)
+              : std::abs(result.quantity - result.reference);
     if (const Function<2> *exact = problem->exact_displacement())
       {
         const DisplacementErrors errors = displacement_errors(body, *exact);
@@ -184,9 +201,9 @@ namespace softgrain
       {
         JsonSummary summary;
         summary.set("scene", scene_name);
-        summary.set("formulation", fe.formulation == Formulation::three_field ?
-                                     "three-field" :
-                                     "displacement");
+        summary.set("formulation",
+                    fe.formulation == Formulation::three_field ? "three-field"
+                                                               : "displacement");
         summary.set("degree", degree);
         summary.set("refinement", level);
         summary.set("cells", result.cells);
@@ -235,17 +252,25 @@ namespace softgrain
         return;
       }
 
-    CsvTable table({"degree", "refinement", "cells", "dofs", "error_L2", "error_H1",
-                    "error_quantity", "newton_iterations", "assembly_seconds",
-                    "solve_seconds", "total_seconds"});
-    JsonSummary          summary;
+    CsvTable                table({"degree",
+                                   "refinement",
+                                   "cells",
+                                   "dofs",
+                                   "error_L2",
+                                   "error_H1",
+                                   "error_quantity",
+                                   "newton_iterations",
+                                   "assembly_seconds",
+                                   "solve_seconds",
+                                   "total_seconds"});
+    JsonSummary             summary;
     std::vector<CaseResult> results;
     summary.set("scene", scene_name);
     for (std::size_t c = 0; c < cases.size(); ++c)
       {
-        const auto [k, r] = cases[c];
-        std::ostream *saved = log;
-        log                 = nullptr; // one line per case, not per load step
+        const auto [k, r]       = cases[c];
+        std::ostream *saved     = log;
+        log                     = nullptr; // one line per case, not per load step
         const CaseResult result = run_case(k, r, false);
         log                     = saved;
         results.push_back(result);
@@ -269,11 +294,11 @@ namespace softgrain
         if (log)
           *log << "[" << c + 1 << "/" << cases.size() << "] k=" << k << " ref=" << r
                << " dofs=" << result.dofs << " " << problem->quantity_name() << "="
-               << std::setprecision(8) << result.quantity << " err_q=" << std::setprecision(3)
-               << result.error_quantity
+               << std::setprecision(8) << result.quantity
+               << " err_q=" << std::setprecision(3) << result.error_quantity
                << (result.has_exact ? " err_L2=" + std::to_string(result.error_L2) +
-                                        " err_H1=" + std::to_string(result.error_H1) :
-                                      std::string())
+                                          " err_H1=" + std::to_string(result.error_H1)
+                                    : std::string())
                << " newton=" << result.newton_iterations << " t=" << result.total_seconds
                << "s" << std::endl;
       }
@@ -281,15 +306,15 @@ namespace softgrain
     for (std::size_t c = 1; c < results.size(); ++c)
       if (results[c].degree == results[c - 1].degree && results[c].has_exact)
         {
-          const double h_ratio = std::pow(2.0, double(results[c].refinement) -
-                                                 double(results[c - 1].refinement));
+          const double h_ratio = std::pow(
+              2.0, double(results[c].refinement) - double(results[c - 1].refinement));
           const std::string k = std::to_string(results[c].degree);
           summary.set("rate_L2_degree_" + k,
                       std::log(results[c - 1].error_L2 / results[c].error_L2) /
-                        std::log(h_ratio));
+                          std::log(h_ratio));
           summary.set("rate_H1_degree_" + k,
                       std::log(results[c - 1].error_H1 / results[c].error_H1) /
-                        std::log(h_ratio));
+                          std::log(h_ratio));
         }
     summary.set("cases", static_cast<long>(results.size()));
     output.write_atomically("summary.json", summary.to_string());

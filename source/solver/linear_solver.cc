@@ -41,13 +41,13 @@ namespace softgrain
   {
     prm.enter_subsection("Linear solver");
     const std::string m = prm.get("Method");
-    method         = m == "direct"   ? Method::direct :
-                     m == "cg_amg"   ? Method::cg_amg :
-                     m == "gmres_amg" ? Method::gmres_amg :
-                                        Method::umfpack;
-    direct_package = prm.get("Direct package");
-    tolerance      = prm.get_double("Relative tolerance");
-    max_iterations = prm.get_integer("Max iterations");
+    method              = m == "direct"      ? Method::direct
+                          : m == "cg_amg"    ? Method::cg_amg
+                          : m == "gmres_amg" ? Method::gmres_amg
+                                             : Method::umfpack;
+    direct_package      = prm.get("Direct package");
+    tolerance           = prm.get_double("Relative tolerance");
+    max_iterations      = prm.get_integer("Max iterations");
     prm.leave_subsection();
   }
 
@@ -56,34 +56,35 @@ namespace softgrain
   {
     switch (method)
       {
-        case Method::direct:
-          return "direct";
-        case Method::cg_amg:
-          return "cg_amg";
-        case Method::gmres_amg:
-          return "gmres_amg";
-        default:
-          return "umfpack";
+      case Method::direct:
+        return "direct";
+      case Method::cg_amg:
+        return "cg_amg";
+      case Method::gmres_amg:
+        return "gmres_amg";
+      default:
+        return "umfpack";
       }
   }
 
   struct LinearSolver::Implementation
   {
-    SolverControl                                  direct_control{1, 0};
+    SolverControl                                   direct_control{1, 0};
     std::unique_ptr<TrilinosWrappers::SolverDirect> direct;
-    TrilinosWrappers::PreconditionAMG              amg;
-    const TrilinosWrappers::SparseMatrix *          matrix = nullptr;
-    std::vector<std::vector<bool>>                 constant_modes;
-    SparsityPattern                                umfpack_pattern;
-    SparseMatrix<double>                           umfpack_matrix;
-    SparseDirectUMFPACK                            umfpack;
-    LinearAlgebra::distributed::Vector<double>     x, b;
+    TrilinosWrappers::PreconditionAMG               amg;
+    const TrilinosWrappers::SparseMatrix           *matrix = nullptr;
+    std::vector<std::vector<bool>>                  constant_modes;
+    SparsityPattern                                 umfpack_pattern;
+    SparseMatrix<double>                            umfpack_matrix;
+    SparseDirectUMFPACK                             umfpack;
+    LinearAlgebra::distributed::Vector<double>      x, b;
   };
 
   LinearSolver::LinearSolver(const Parameters &parameters)
-    : settings(parameters)
-    , impl(std::make_unique<Implementation>())
-  {}
+      : settings(parameters)
+      , impl(std::make_unique<Implementation>())
+  {
+  }
 
   LinearSolver::~LinearSolver() = default;
 
@@ -99,39 +100,40 @@ namespace softgrain
     impl->matrix = &matrix;
     switch (settings.method)
       {
-        case Method::direct:
-          impl->direct = std::make_unique<TrilinosWrappers::SolverDirect>(
+      case Method::direct:
+        impl->direct = std::make_unique<TrilinosWrappers::SolverDirect>(
             impl->direct_control,
-            TrilinosWrappers::SolverDirect::AdditionalData(false, settings.direct_package));
-          impl->direct->initialize(matrix);
+            TrilinosWrappers::SolverDirect::AdditionalData(false,
+                                                           settings.direct_package));
+        impl->direct->initialize(matrix);
+        break;
+      case Method::cg_amg:
+      case Method::gmres_amg:
+        {
+          TrilinosWrappers::PreconditionAMG::AdditionalData data;
+          data.elliptic              = true;
+          data.higher_order_elements = true;
+          data.smoother_sweeps       = 2;
+          data.aggregation_threshold = 1e-4;
+          data.constant_modes        = impl->constant_modes;
+          impl->amg.initialize(matrix, data);
           break;
-        case Method::cg_amg:
-        case Method::gmres_amg:
-          {
-            TrilinosWrappers::PreconditionAMG::AdditionalData data;
-            data.elliptic              = true;
-            data.higher_order_elements = true;
-            data.smoother_sweeps       = 2;
-            data.aggregation_threshold = 1e-4;
-            data.constant_modes        = impl->constant_modes;
-            impl->amg.initialize(matrix, data);
-            break;
-          }
-        case Method::umfpack:
-          {
-            // copy into deal.II's format: UMFPACK is a reference, not the fast path
-            DynamicSparsityPattern dsp(matrix.m(), matrix.n());
-            for (unsigned int row = 0; row < matrix.m(); ++row)
-              for (auto it = matrix.begin(row); it != matrix.end(row); ++it)
-                dsp.add(row, it->column());
-            impl->umfpack_pattern.copy_from(dsp);
-            impl->umfpack_matrix.reinit(impl->umfpack_pattern);
-            for (unsigned int row = 0; row < matrix.m(); ++row)
-              for (auto it = matrix.begin(row); it != matrix.end(row); ++it)
-                impl->umfpack_matrix.set(row, it->column(), it->value());
-            impl->umfpack.initialize(impl->umfpack_matrix);
-            break;
-          }
+        }
+      case Method::umfpack:
+        {
+          // copy into deal.II's format: UMFPACK is a reference, not the fast path
+          DynamicSparsityPattern dsp(matrix.m(), matrix.n());
+          for (unsigned int row = 0; row < matrix.m(); ++row)
+            for (auto it = matrix.begin(row); it != matrix.end(row); ++it)
+              dsp.add(row, it->column());
+          impl->umfpack_pattern.copy_from(dsp);
+          impl->umfpack_matrix.reinit(impl->umfpack_pattern);
+          for (unsigned int row = 0; row < matrix.m(); ++row)
+            for (auto it = matrix.begin(row); it != matrix.end(row); ++it)
+              impl->umfpack_matrix.set(row, it->column(), it->value());
+          impl->umfpack.initialize(impl->umfpack_matrix);
+          break;
+        }
       }
   }
 
@@ -142,53 +144,53 @@ namespace softgrain
       throw std::logic_error("LinearSolver::solve before factorize");
     switch (settings.method)
       {
-        case Method::direct:
-          {
-            impl->x.reinit(b.size());
-            impl->b.reinit(b.size());
-            std::copy(b.begin(), b.end(), impl->b.begin());
-            impl->direct->solve(impl->x, impl->b);
-            x.reinit(b.size(), true);
-            std::copy(impl->x.begin(), impl->x.end(), x.begin());
-            iterations = 1;
-            break;
-          }
-        case Method::cg_amg:
-        case Method::gmres_amg:
-          {
-            SolverControl control(settings.max_iterations,
-                                  settings.tolerance * std::max(b.l2_norm(), 1e-300));
-            x.reinit(b.size());
-            try
-              {
-                if (settings.method == Method::cg_amg)
-                  {
-                    TrilinosWrappers::SolverCG cg(control);
-                    cg.solve(*impl->matrix, x, b, impl->amg);
-                  }
-                else
-                  {
-                    TrilinosWrappers::SolverGMRES gmres(control);
-                    gmres.solve(*impl->matrix, x, b, impl->amg);
-                  }
-              }
-            catch (const std::exception &exc)
-              {
-                (void)exc;
-                throw SolverFailure("linear solver " + method_name(settings.method) +
-                                    " did not reach the relative tolerance " +
-                                    std::to_string(settings.tolerance) + " in " +
-                                    std::to_string(settings.max_iterations) +
-                                    " iterations");
-              }
-            iterations = control.last_step();
-            break;
-          }
-        case Method::umfpack:
-          x = b;
-          impl->umfpack.solve(x);
+      case Method::direct:
+        {
+          impl->x.reinit(b.size());
+          impl->b.reinit(b.size());
+          std::copy(b.begin(), b.end(), impl->b.begin());
+          impl->direct->solve(impl->x, impl->b);
+          x.reinit(b.size(), true);
+          std::copy(impl->x.begin(), impl->x.end(), x.begin());
           iterations = 1;
           break;
+        }
+      case Method::cg_amg:
+      case Method::gmres_amg:
+        {
+          SolverControl control(settings.max_iterations,
+                                settings.tolerance * std::max(b.l2_norm(), 1e-300));
+          x.reinit(b.size());
+          try
+            {
+              if (settings.method == Method::cg_amg)
+                {
+                  TrilinosWrappers::SolverCG cg(control);
+                  cg.solve(*impl->matrix, x, b, impl->amg);
+                }
+              else
+                {
+                  TrilinosWrappers::SolverGMRES gmres(control);
+                  gmres.solve(*impl->matrix, x, b, impl->amg);
+                }
+            }
+          catch (const std::exception &exc)
+            {
+              (void)exc;
+              throw SolverFailure("linear solver " + method_name(settings.method) +
+                                  " did not reach the relative tolerance " +
+                                  std::to_string(settings.tolerance) + " in " +
+                                  std::to_string(settings.max_iterations) +
+                                  " iterations");
+            }
+          iterations = control.last_step();
+          break;
+        }
+      case Method::umfpack:
+        x = b;
+        impl->umfpack.solve(x);
+        iterations = 1;
+        break;
       }
   }
 } // namespace softgrain

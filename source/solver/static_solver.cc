@@ -17,28 +17,46 @@ namespace softgrain
   StaticSolver<dim>::Parameters::declare(ParameterHandler &prm)
   {
     prm.enter_subsection("Newton");
-    prm.declare_entry("Max iterations", "30", Patterns::Integer(1, 1000),
+    prm.declare_entry("Max iterations",
+                      "30",
+                      Patterns::Integer(1, 1000),
                       "Newton iterations per load step before the step is cut [-].");
-    prm.declare_entry("Residual tolerance", "1e-10", Patterns::Double(1e-16, 1e-2),
+    prm.declare_entry("Residual tolerance",
+                      "1e-10",
+                      Patterns::Double(1e-16, 1e-2),
                       "Residual norm relative to the step's first residual [-].");
-    prm.declare_entry("Update tolerance", "1e-8", Patterns::Double(1e-16, 1e-2),
+    prm.declare_entry("Update tolerance",
+                      "1e-8",
+                      Patterns::Double(1e-16, 1e-2),
                       "Update norm relative to the step's first update [-].");
-    prm.declare_entry("Line search", "true", Patterns::Bool(),
+    prm.declare_entry("Line search",
+                      "true",
+                      Patterns::Bool(),
                       "Backtrack when both the potential energy and the residual norm "
                       "grow; false: plain Newton (backtracking only out of J <= 0).");
-    prm.declare_entry("Max line search halvings", "8", Patterns::Integer(0, 30),
+    prm.declare_entry("Max line search halvings",
+                      "8",
+                      Patterns::Integer(0, 30),
                       "Backtracking halvings of the Newton update before the step is "
                       "cut [-].");
     prm.leave_subsection();
     prm.enter_subsection("Load stepping");
-    prm.declare_entry("Initial steps", "1", Patterns::Integer(1, 100000),
+    prm.declare_entry("Initial steps",
+                      "1",
+                      Patterns::Integer(1, 100000),
                       "Load steps from load factor 0 to 1 if no step is cut [-].");
-    prm.declare_entry("Minimum increment", "1e-6", Patterns::Double(1e-14, 1),
+    prm.declare_entry("Minimum increment",
+                      "1e-6",
+                      Patterns::Double(1e-14, 1),
                       "Smallest load-factor increment before the run fails [-].");
-    prm.declare_entry("Growth factor", "1.5", Patterns::Double(1, 10),
+    prm.declare_entry("Growth factor",
+                      "1.5",
+                      Patterns::Double(1, 10),
                       "Increment growth after a converged step, capped at the initial "
                       "increment [-].");
-    prm.declare_entry("Max cuts", "60", Patterns::Integer(0, 10000),
+    prm.declare_entry("Max cuts",
+                      "60",
+                      Patterns::Integer(0, 10000),
                       "Total step cuts before the run fails [-].");
     prm.leave_subsection();
     LinearSolver::Parameters::declare(prm);
@@ -66,20 +84,21 @@ namespace softgrain
 
   template <int dim>
   StaticSolver<dim>::StaticSolver(const Parameters &parameters, std::ostream *log_stream)
-    : settings(parameters)
-    , log(log_stream)
-  {}
+      : settings(parameters)
+      , log(log_stream)
+  {
+  }
 
   namespace
   {
     /// Hanging nodes plus Dirichlet DoFs whose inhomogeneity is the increment that
     /// brings them from @p state to load_factor * target.
     void
-    make_update_constraints(const AffineConstraints<double> &                hanging_nodes,
+    make_update_constraints(const AffineConstraints<double> &hanging_nodes,
                             const std::map<types::global_dof_index, double> &target,
                             const double                                     load_factor,
-                            const Vector<double> &                           state,
-                            AffineConstraints<double> &                      constraints)
+                            const Vector<double>                            &state,
+                            AffineConstraints<double>                       &constraints)
     {
       constraints.clear();
       for (const auto &[dof, value] : target)
@@ -107,15 +126,15 @@ namespace softgrain
 
   template <int dim>
   typename StaticSolver<dim>::NewtonOutcome
-  StaticSolver<dim>::newton(DeformableBody<dim> &                             body,
+  StaticSolver<dim>::newton(DeformableBody<dim>                             &body,
                             const std::map<types::global_dof_index, double> &dirichlet,
-                            const DeadLoad<dim> &                             load,
-                            const double                                      load_factor,
-                            LinearSolver &                                    linear_solver,
-                            Result &                                          result) const
+                            const DeadLoad<dim>                             &load,
+                            const double                                     load_factor,
+                            LinearSolver &linear_solver,
+                            Result       &result) const
   {
     NewtonOutcome                   outcome;
-    Vector<double> &                u = body.displacement();
+    Vector<double>                 &u = body.displacement();
     TrilinosWrappers::SparseMatrix &K = body.tangent_matrix();
     Vector<double>                  rhs(u.size()), du(u.size()), trial(u.size());
     AffineConstraints<double>       constraints;
@@ -124,11 +143,11 @@ namespace softgrain
     solve_timer.stop();
 
     auto assemble_at = [&](const Vector<double> &state) {
-      make_update_constraints(body.hanging_node_constraints(), dirichlet, load_factor,
-                              state, constraints);
+      make_update_constraints(
+          body.hanging_node_constraints(), dirichlet, load_factor, state, constraints);
       assembly_timer.start();
       const AssemblyStatus s =
-        body.assemble(state, load, load_factor, constraints, &K, &rhs, nullptr);
+          body.assemble(state, load, load_factor, constraints, &K, &rhs, nullptr);
       assembly_timer.stop();
       return s;
     };
@@ -191,8 +210,8 @@ namespace softgrain
                 // backtrack only if both the potential energy (Armijo) and the residual
                 // norm get worse: near equilibrium the energy change is below round-off
                 const double r = free_norm(rhs, constraints);
-                const bool energy_decrease =
-                  slope > 0 && outcome.status.energy <= energy - 1e-4 * alpha * slope;
+                const bool   energy_decrease =
+                    slope > 0 && outcome.status.energy <= energy - 1e-4 * alpha * slope;
                 if (dirichlet_pending || !settings.line_search || energy_decrease ||
                     r <= (1.0 - 1e-4 * alpha) * residual ||
                     r <= settings.residual_tolerance * residual_ref)
@@ -214,9 +233,9 @@ namespace softgrain
           }
         if (!accepted)
           {
-            outcome.failure = outcome.status.admissible ?
-                                "line search found no decrease of the residual" :
-                                "line search could not avoid J <= 0";
+            outcome.failure = outcome.status.admissible
+                                  ? "line search found no decrease of the residual"
+                                  : "line search could not avoid J <= 0";
             // leave the state as it was; the caller restores the step
             return finish();
           }
@@ -240,7 +259,8 @@ namespace softgrain
           }
         // round-off floor: a residual made of terms of size force_scale cannot fall
         // below ~1e-15 force_scale, however tight the relative tolerance
-        if (!constraints.has_inhomogeneities() && update_error < settings.update_tolerance &&
+        if (!constraints.has_inhomogeneities() &&
+            update_error < settings.update_tolerance &&
             residual < 1e-15 * outcome.status.force_scale)
           {
             outcome.converged = true;
@@ -259,9 +279,9 @@ namespace softgrain
 
   template <int dim>
   typename StaticSolver<dim>::Result
-  StaticSolver<dim>::solve(DeformableBody<dim> &                          body,
-                           const std::vector<DirichletCondition<dim>> &   dirichlet,
-                           const DeadLoad<dim> &                          load,
+  StaticSolver<dim>::solve(DeformableBody<dim>                           &body,
+                           const std::vector<DirichletCondition<dim>>    &dirichlet,
+                           const DeadLoad<dim>                           &load,
                            const std::function<void(const StepReport &)> &on_step)
   {
     // full-load Dirichlet values per DoF
@@ -269,9 +289,12 @@ namespace softgrain
     for (const auto &condition : dirichlet)
       {
         std::map<types::global_dof_index, double> values;
-        VectorTools::interpolate_boundary_values(body.mapping(), body.dof_handler(),
-                                                 condition.boundary_id, *condition.values,
-                                                 values, condition.mask);
+        VectorTools::interpolate_boundary_values(body.mapping(),
+                                                 body.dof_handler(),
+                                                 condition.boundary_id,
+                                                 *condition.values,
+                                                 values,
+                                                 condition.mask);
         for (const auto &entry : values)
           dirichlet_values.insert(entry); // the first condition naming a DoF wins
       }
@@ -281,16 +304,16 @@ namespace softgrain
         settings.linear_solver.method == LinearSolver::Method::gmres_amg)
       {
         std::vector<std::vector<bool>> modes;
-        DoFTools::extract_constant_modes(body.dof_handler(), ComponentMask(dim, true),
-                                         modes);
+        DoFTools::extract_constant_modes(
+            body.dof_handler(), ComponentMask(dim, true), modes);
         linear_solver.set_constant_modes(modes);
       }
 
-    Result       result;
-    const double max_increment = 1.0 / settings.initial_steps;
-    double       increment     = max_increment;
-    double       load_factor   = 0.0;
-    unsigned int step          = 0;
+    Result         result;
+    const double   max_increment = 1.0 / settings.initial_steps;
+    double         increment     = max_increment;
+    double         load_factor   = 0.0;
+    unsigned int   step          = 0;
     Vector<double> backup, previous_state;
     double         previous_increment = 0;
 
@@ -308,7 +331,7 @@ namespace softgrain
               body.displacement() = predicted;
           }
         const NewtonOutcome outcome =
-          newton(body, dirichlet_values, load, target, linear_solver, result);
+            newton(body, dirichlet_values, load, target, linear_solver, result);
         result.newton_iterations += outcome.iterations;
         if (!outcome.converged)
           {

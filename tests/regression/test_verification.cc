@@ -80,7 +80,7 @@ TEST(Annulus, NoLockingForKappaOverMuFrom1e4To1e6)
   // the named mesh: quarter annulus, 3 x 64 cells (refinement 3), Q2 three-field
   for (const double ratio : {1e4, 1e5, 1e6})
     {
-      auto       scene  = make_scene("prm/verification/annulus.prm", kappa_over_mu(ratio));
+      auto       scene = make_scene("prm/verification/annulus.prm", kappa_over_mu(ratio));
       const auto result = scene->run_case(2, 3, false);
       EXPECT_LT(result.error_quantity, 1e-3) << "kappa/mu = " << ratio;
       EXPECT_GT(result.min_J, 0.99);
@@ -90,7 +90,7 @@ TEST(Annulus, NoLockingForKappaOverMuFrom1e4To1e6)
 TEST(Annulus, DisplacementFormulationLocks)
 {
   // the same mesh with pure-displacement Q1 is far off: the reason for three-field
-  auto scene = make_scene("prm/verification/annulus.prm",
+  auto       scene  = make_scene("prm/verification/annulus.prm",
                           kappa_over_mu(1e4) + element("displacement", 1));
   const auto locked = scene->run_case(1, 3, false);
   EXPECT_GT(locked.error_quantity, 0.1);
@@ -98,7 +98,7 @@ TEST(Annulus, DisplacementFormulationLocks)
 
 TEST(Annulus, CavityClosureFinishesByCuttingSteps)
 {
-  auto scene = make_scene("prm/verification/annulus_cavity_closure.prm", "");
+  auto       scene  = make_scene("prm/verification/annulus_cavity_closure.prm", "");
   const auto result = scene->run_case(2, 3, false);
   EXPECT_GT(result.cuts, 0u);
   EXPECT_GT(result.min_J, 0.0);
@@ -114,7 +114,7 @@ TEST(CookMembrane, ThreeFieldQ2ConvergesToPublishedValue)
 
 TEST(CookMembrane, DisplacementQ1Locks)
 {
-  auto       scene  = make_scene("prm/verification/cook_membrane_displacement_q1.prm", "");
+  auto       scene = make_scene("prm/verification/cook_membrane_displacement_q1.prm", "");
   const auto coarse = scene->run_case(1, 2, false);
   const auto fine   = scene->run_case(1, 4, false);
   EXPECT_LT(coarse.quantity, 0.5 * 6.9083);
@@ -126,7 +126,7 @@ TEST(ManufacturedSolution, CompressibleRatesForDegrees1To4)
 {
   auto scene = make_scene("prm/verification/manufactured_compressible.prm", "");
   const std::map<unsigned int, std::pair<unsigned int, unsigned int>> levels = {
-    {1, {3, 4}}, {2, {2, 3}}, {3, {2, 3}}, {4, {2, 3}}};
+      {1, {3, 4}}, {2, {2, 3}}, {3, {2, 3}}, {4, {2, 3}}};
   for (const auto &[k, pair] : levels)
     {
       const auto coarse = scene->run_case(k, pair.first, false);
@@ -147,7 +147,7 @@ TEST(ManufacturedSolution, NearlyIncompressibleThreeFieldRatesForDegrees2To4)
 {
   auto scene = make_scene("prm/verification/manufactured_incompressible.prm", "");
   const std::map<unsigned int, std::pair<unsigned int, unsigned int>> levels = {
-    {2, {2, 3}}, {3, {2, 3}}, {4, {2, 3}}};
+      {2, {2, 3}}, {3, {2, 3}}, {4, {2, 3}}};
   for (const auto &[k, pair] : levels)
     {
       const auto coarse = scene->run_case(k, pair.first, false);

@@ -35,7 +35,8 @@ TEST(JsonSummary, OrderedKeysAndNoNaN)
 
 TEST(ParameterHelpers, ListsAreCheckedAndNamed)
 {
-  EXPECT_EQ(parse_unsigned_list("1, 2,4", "X", 1, 4), (std::vector<unsigned int>{1, 2, 4}));
+  EXPECT_EQ(parse_unsigned_list("1, 2,4", "X", 1, 4),
+            (std::vector<unsigned int>{1, 2, 4}));
   try
     {
       parse_unsigned_list("1,5", "Refinement study/Degrees", 1, 4);
@@ -43,7 +44,8 @@ TEST(ParameterHelpers, ListsAreCheckedAndNamed)
     }
   catch (const InputError &e)
     {
-      EXPECT_NE(std::string(e.what()).find("Refinement study/Degrees"), std::string::npos);
+      EXPECT_NE(std::string(e.what()).find("Refinement study/Degrees"),
+                std::string::npos);
     }
   EXPECT_THROW(parse_unsigned_list("", "X", 0, 3), InputError);
   EXPECT_THROW(parse_double_list("1e-4, abc", "X", 0, 1), InputError);

@@ -20,8 +20,10 @@ namespace
   /// dpsi/dF and d2psi/dFdF of an energy by forward-over-forward AD.
   template <typename Energy>
   void
-  ad_derivatives(const Energy &energy, const Tensor<2, 2> &F, Tensor<2, 2> &P,
-                 Tensor<4, 2> &A)
+  ad_derivatives(const Energy       &energy,
+                 const Tensor<2, 2> &F,
+                 Tensor<2, 2>       &P,
+                 Tensor<4, 2>       &A)
   {
     Tensor<2, 2, Outer> F_ad;
     for (unsigned int k = 0; k < 4; ++k)
@@ -101,13 +103,24 @@ TEST(NeoHookeanPlaneStrain, StressAndTangentMatchSacado)
           Tensor<2, 2> P, P_ad;
           Tensor<4, 2> A, A_ad;
           law.stress_and_tangent(F, P, A);
-          ad_derivatives([&](const auto &X) { return law.energy(X); }, F, P_ad, A_ad);
+          ad_derivatives(
+              [&](const auto &X) {
+                return law.energy(X);
+              },
+              F,
+              P_ad,
+              A_ad);
           EXPECT_LT(relative_difference(P, P_ad), 1e-10) << "F = " << F;
           EXPECT_LT(relative_difference(A, A_ad), 1e-10) << "F = " << F;
 
           law.isochoric_stress_and_tangent(F, P, A);
-          ad_derivatives([&](const auto &X) { return law.isochoric_energy(X); }, F, P_ad,
-                         A_ad);
+          ad_derivatives(
+              [&](const auto &X) {
+                return law.isochoric_energy(X);
+              },
+              F,
+              P_ad,
+              A_ad);
           EXPECT_LT(relative_difference(P, P_ad), 1e-10);
           EXPECT_LT(relative_difference(A, A_ad), 1e-10);
         }
@@ -123,8 +136,13 @@ TEST(NeoHookeanPlaneStrain, PressureTermMatchesSacado)
       Tensor<2, 2> P, P_ad;
       Tensor<4, 2> A, A_ad;
       NeoHookeanPlaneStrain::add_pressure_stress_and_tangent(F, p, P, A);
-      ad_derivatives([&](const auto &X) -> Outer { return p * (X[0][0] * X[1][1] - X[0][1] * X[1][0]); },
-                     F, P_ad, A_ad);
+      ad_derivatives(
+          [&](const auto &X) -> Outer {
+            return p * (X[0][0] * X[1][1] - X[0][1] * X[1][0]);
+          },
+          F,
+          P_ad,
+          A_ad);
       EXPECT_LT(relative_difference(P, P_ad), 1e-12);
       EXPECT_LT(relative_difference(A, A_ad), 1e-12);
     }
@@ -177,7 +195,8 @@ TEST(NeoHookeanPlaneStrain, TangentHasMajorSymmetry)
 
 TEST(NeoHookeanPlaneStrain, PureShearExactStressDifference)
 {
-  // F = diag(lambda, 1/lambda) is isochoric: sigma11 - sigma22 = mu (lambda^2 - lambda^-2)
+  // F = diag(lambda, 1/lambda) is isochoric: sigma11 - sigma22 = mu (lambda^2 -
+  // lambda^-2)
   const double                mu = 0.37;
   const NeoHookeanPlaneStrain law(mu, 1e3 * mu);
   for (const double lambda : {1.01, 1.3, 2.0, 3.5})
@@ -196,9 +215,9 @@ TEST(NeoHookeanPlaneStrain, PureShearIncompressibleLimit)
 {
   // Stretch lambda along x with the lateral face free (sigma22 = 0): as kappa/mu grows,
   // lambda2 -> 1/lambda and sigma11 -> mu (lambda^2 - lambda^-2).
-  const double mu     = 1.0;
-  const double lambda = 1.8;
-  const double exact  = mu * (lambda * lambda - 1.0 / (lambda * lambda));
+  const double        mu     = 1.0;
+  const double        lambda = 1.8;
+  const double        exact  = mu * (lambda * lambda - 1.0 / (lambda * lambda));
   std::vector<double> errors;
   for (const double ratio : {1e4, 1e5, 1e6})
     {
@@ -207,10 +226,10 @@ TEST(NeoHookeanPlaneStrain, PureShearIncompressibleLimit)
       for (int it = 0; it < 60; ++it) // Newton on sigma22(l2) = 0, numerical slope
         {
           Tensor<2, 2> F;
-          F[0][0]        = lambda;
-          F[1][1]        = l2;
-          const double s = law.cauchy_stress(F)[1][1];
-          F[1][1]        = l2 * (1 + 1e-7);
+          F[0][0]            = lambda;
+          F[1][1]            = l2;
+          const double s     = law.cauchy_stress(F)[1][1];
+          F[1][1]            = l2 * (1 + 1e-7);
           const double slope = (law.cauchy_stress(F)[1][1] - s) / (l2 * 1e-7);
           l2 -= s / slope;
           if (std::abs(s) < 1e-13 * ratio)

@@ -51,7 +51,7 @@ namespace softgrain
   {
   public:
     ManufacturedBodyForce(const ManufacturedDisplacement &displacement,
-                          const NeoHookeanPlaneStrain &   material);
+                          const NeoHookeanPlaneStrain    &material);
 
     void
     vector_value(const Point<2> &p, Vector<double> &values) const override;

@@ -13,7 +13,7 @@ namespace softgrain
     /// manifold (id 0) on the boundary, transfinite interpolation inside; boundary id 0.
     void
     disk(dealii::Triangulation<2> &tria,
-         const dealii::Point<2> &  center,
+         const dealii::Point<2>   &center,
          double                    radius,
          unsigned int              n_refinements);
 

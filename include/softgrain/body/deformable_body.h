@@ -32,10 +32,10 @@ namespace softgrain
   /// Discretisation of one body (prm subsection "Finite element").
   struct FiniteElementParameters
   {
-    Formulation  formulation          = Formulation::three_field;
-    unsigned int degree               = 2;
-    unsigned int mapping_degree       = 0; ///< 0: same as the element degree
-    unsigned int extra_quadrature     = 0; ///< Gauss points per direction beyond k+1
+    Formulation  formulation      = Formulation::three_field;
+    unsigned int degree           = 2;
+    unsigned int mapping_degree   = 0; ///< 0: same as the element degree
+    unsigned int extra_quadrature = 0; ///< Gauss points per direction beyond k+1
 
     static void
     declare(ParameterHandler &prm);
@@ -51,10 +51,9 @@ namespace softgrain
 
   /// Dead loads on a body, scaled by a load factor: a body force per reference
   /// volume and tractions per reference boundary length on boundary ids.
-  template <int dim>
-  struct DeadLoad
+  template <int dim> struct DeadLoad
   {
-    const Function<dim> *                               body_force = nullptr;
+    const Function<dim>                                *body_force = nullptr;
     std::map<types::boundary_id, const Function<dim> *> tractions;
   };
 
@@ -82,12 +81,11 @@ namespace softgrain
   /// The pressure/dilatation space is P_{k-1} in real coordinates (complete on curved
   /// cells, as FE_DGPNonparametric), with monomials of (x - x_cell) / h_cell so that
   /// the cell mass matrix stays well conditioned far from the origin.
-  template <int dim>
-  class DeformableBody
+  template <int dim> class DeformableBody
   {
   public:
     DeformableBody(const FiniteElementParameters &fe_parameters,
-                   const NeoHookeanPlaneStrain &  material);
+                   const NeoHookeanPlaneStrain   &material);
     ~DeformableBody();
 
     Triangulation<dim> &
@@ -164,13 +162,13 @@ namespace softgrain
     /// - @p matrix (if given): the tangent, distributed with @p constraints.
     /// Nothing is written if the state is not admissible.
     AssemblyStatus
-    assemble(const Vector<double> &           state,
-             const DeadLoad<dim> &            load,
+    assemble(const Vector<double>            &state,
+             const DeadLoad<dim>             &load,
              double                           load_factor,
              const AffineConstraints<double> &constraints,
-             TrilinosWrappers::SparseMatrix * matrix,
-             Vector<double> *                 rhs,
-             Vector<double> *                 internal_force) const;
+             TrilinosWrappers::SparseMatrix  *matrix,
+             Vector<double>                  *rhs,
+             Vector<double>                  *internal_force) const;
 
     /// Range of det F over the quadrature points (false if some J <= 0).
     AssemblyStatus
@@ -197,17 +195,17 @@ namespace softgrain
   private:
     struct CellWorkspace;
 
-    FiniteElementParameters               fe_parameters;
-    NeoHookeanPlaneStrain                 law;
-    Triangulation<dim>                    tria;
-    FESystem<dim>                         fe;
-    unsigned int                          n_pressure_functions; ///< dim of P_{k-1}
-    std::unique_ptr<MappingQ<dim>>        mapping_q;
-    QGauss<dim>                           quadrature;
-    QGauss<dim - 1>                       face_quadrature;
-    DoFHandler<dim>                       dofs;
-    AffineConstraints<double>             hanging_nodes;
-    TrilinosWrappers::SparseMatrix        tangent;
-    Vector<double>                        u;
+    FiniteElementParameters        fe_parameters;
+    NeoHookeanPlaneStrain          law;
+    Triangulation<dim>             tria;
+    FESystem<dim>                  fe;
+    unsigned int                   n_pressure_functions; ///< dim of P_{k-1}
+    std::unique_ptr<MappingQ<dim>> mapping_q;
+    QGauss<dim>                    quadrature;
+    QGauss<dim - 1>                face_quadrature;
+    DoFHandler<dim>                dofs;
+    AffineConstraints<double>      hanging_nodes;
+    TrilinosWrappers::SparseMatrix tangent;
+    Vector<double>                 u;
   };
 } // namespace softgrain

@@ -103,16 +103,16 @@ namespace softgrain
     /// Isochoric first Piola-Kirchhoff stress and its tangent dP/dF.
     void
     isochoric_stress_and_tangent(const Tensor<2, 2> &F,
-                                 Tensor<2, 2> &      P,
-                                 Tensor<4, 2> &      A) const;
+                                 Tensor<2, 2>       &P,
+                                 Tensor<4, 2>       &A) const;
 
     /// Adds the part of a pressure p acting through J: P += p J F^-T and
     /// A += p d(J F^-T)/dF.
     static void
     add_pressure_stress_and_tangent(const Tensor<2, 2> &F,
                                     double              p,
-                                    Tensor<2, 2> &      P,
-                                    Tensor<4, 2> &      A);
+                                    Tensor<2, 2>       &P,
+                                    Tensor<4, 2>       &A);
 
     /// Full stress and tangent of energy(F): the pure-displacement formulation.
     void

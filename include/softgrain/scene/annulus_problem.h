@@ -47,7 +47,7 @@ namespace softgrain
     void
     add_to_summary(const DeformableBody<2> &body,
                    double                   quantity,
-                   JsonSummary &            summary) const override;
+                   JsonSummary             &summary) const override;
 
     /// The exact incompressible P_in / mu.
     static double

@@ -13,7 +13,7 @@ namespace softgrain
   public:
     struct Parameters
     {
-      double total_load         = 100;
+      double total_load          = 100;
       double reference_tip_value = 6.9083;
 
       static void

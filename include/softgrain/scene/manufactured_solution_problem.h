@@ -22,7 +22,7 @@ namespace softgrain
       parse(ParameterHandler &prm);
     };
 
-    ManufacturedSolutionProblem(const Parameters &parameters,
+    ManufacturedSolutionProblem(const Parameters            &parameters,
                                 const NeoHookeanPlaneStrain &material);
 
     void

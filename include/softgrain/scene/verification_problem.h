@@ -55,7 +55,9 @@ namespace softgrain
 
     /// Adds problem-specific keys to summary.json.
     virtual void
-    add_to_summary(const DeformableBody<2> &body, double quantity, JsonSummary &summary) const
+    add_to_summary(const DeformableBody<2> &body,
+                   double                   quantity,
+                   JsonSummary             &summary) const
     {
       (void)body;
       summary.set(quantity_name(), quantity);
@@ -70,7 +72,8 @@ namespace softgrain
 
     /// The problem named by the "Scene" entry, parsed from its own subsection.
     std::unique_ptr<VerificationProblem>
-    create(const std::string &scene, ParameterHandler &prm,
+    create(const std::string           &scene,
+           ParameterHandler            &prm,
            const NeoHookeanPlaneStrain &material);
   } // namespace verification_problems
 } // namespace softgrain

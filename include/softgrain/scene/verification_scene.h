@@ -23,16 +23,16 @@ namespace softgrain
   public:
     struct CaseResult
     {
-      unsigned int degree            = 0;
-      unsigned int refinement        = 0;
-      unsigned int cells             = 0;
-      std::size_t  dofs              = 0;
-      double       quantity          = 0;
-      double       reference         = 0;
-      double       error_quantity    = 0; ///< |q - q_ref| / |q_ref| (absolute if q_ref = 0)
-      bool         has_exact         = false;
-      double       error_L2          = 0; ///< relative L2 displacement error
-      double       error_H1          = 0; ///< relative H1-seminorm displacement error
+      unsigned int degree         = 0;
+      unsigned int refinement     = 0;
+      unsigned int cells          = 0;
+      std::size_t  dofs           = 0;
+      double       quantity       = 0;
+      double       reference      = 0;
+      double       error_quantity = 0; ///< |q - q_ref| / |q_ref| (absolute if q_ref = 0)
+      bool         has_exact      = false;
+      double       error_L2       = 0; ///< relative L2 displacement error
+      double       error_H1       = 0; ///< relative H1-seminorm displacement error
       unsigned int newton_iterations = 0;
       unsigned int steps             = 0;
       unsigned int cuts              = 0;
@@ -75,16 +75,16 @@ namespace softgrain
     void
     check_size(unsigned int degree, unsigned int refinement) const;
 
-    std::string                                       scene_name;
-    OutputDirectory                                   output;
-    bool                                              write_vtu = false;
-    NeoHookeanPlaneStrain                             law;
-    FiniteElementParameters                           fe_parameters;
-    StaticSolver<2>::Parameters                       solver_parameters;
-    unsigned int                                      refinement = 0;
-    double                                            max_dofs   = 0;
+    std::string                                        scene_name;
+    OutputDirectory                                    output;
+    bool                                               write_vtu = false;
+    NeoHookeanPlaneStrain                              law;
+    FiniteElementParameters                            fe_parameters;
+    StaticSolver<2>::Parameters                        solver_parameters;
+    unsigned int                                       refinement = 0;
+    double                                             max_dofs   = 0;
     std::vector<std::pair<unsigned int, unsigned int>> cases;
-    std::unique_ptr<VerificationProblem>              problem;
-    std::ostream *                                    log;
+    std::unique_ptr<VerificationProblem>               problem;
+    std::ostream                                      *log;
   };
 } // namespace softgrain

@@ -13,8 +13,7 @@
 namespace softgrain
 {
   /// Prescribed displacement on a boundary id, at full load (scaled by the load factor).
-  template <int dim>
-  struct DirichletCondition
+  template <int dim> struct DirichletCondition
   {
     types::boundary_id   boundary_id;
     const Function<dim> *values;
@@ -27,8 +26,7 @@ namespace softgrain
   /// iteration (step-44), backtracking line search on the residual norm that also
   /// rejects inadmissible states (J <= 0). Load stepping: a step whose Newton fails is
   /// undone and retried with half the increment, and every cut is reported.
-  template <int dim>
-  class StaticSolver
+  template <int dim> class StaticSolver
   {
   public:
     struct Parameters
@@ -79,30 +77,30 @@ namespace softgrain
     /// @p on_step is called after every converged step. Throws SolverFailure if the
     /// increment falls below the minimum or the cut limit is reached.
     Result
-    solve(DeformableBody<dim> &                         body,
-          const std::vector<DirichletCondition<dim>> &  dirichlet,
-          const DeadLoad<dim> &                         load,
+    solve(DeformableBody<dim>                           &body,
+          const std::vector<DirichletCondition<dim>>    &dirichlet,
+          const DeadLoad<dim>                           &load,
           const std::function<void(const StepReport &)> &on_step = {});
 
   private:
     struct NewtonOutcome
     {
-      bool         converged            = false;
-      unsigned int iterations           = 0;
-      unsigned int line_search_halvings = 0;
-      unsigned int linear_iterations    = 0;
-      double       residual             = 0;
+      bool           converged            = false;
+      unsigned int   iterations           = 0;
+      unsigned int   line_search_halvings = 0;
+      unsigned int   linear_iterations    = 0;
+      double         residual             = 0;
       AssemblyStatus status;
-      std::string  failure;
+      std::string    failure;
     };
 
     NewtonOutcome
-    newton(DeformableBody<dim> &                              body,
-           const std::map<types::global_dof_index, double> &  dirichlet_values,
-           const DeadLoad<dim> &                              load,
-           double                                             load_factor,
-           LinearSolver &                                     linear_solver,
-           Result &                                           result) const;
+    newton(DeformableBody<dim>                             &body,
+           const std::map<types::global_dof_index, double> &dirichlet_values,
+           const DeadLoad<dim>                             &load,
+           double                                           load_factor,
+           LinearSolver                                    &linear_solver,
+           Result                                          &result) const;
 
     Parameters    settings;
     std::ostream *log;
