@@ -17,7 +17,14 @@ namespace softgrain
          const unsigned int n_refinements)
     {
       tria.clear();
-      GridGenerator::hyper_ball(tria, center, radius);
+      // spherical manifold on the whole outer ring of cells, not only on the boundary
+      // faces: with the default transfinite interior, Q_k (k >= 3) interpolants converge
+      // at a non-asymptotic ~k + 1.45 in L2 on every level we can afford, which hides
+      // whether the solver is optimal; with this mesh they converge at exactly k + 1.
+      GridGenerator::hyper_ball(tria,
+                                center,
+                                radius,
+                                /*attach_spherical_manifold_on_boundary_cells=*/true);
       tria.refine_global(n_refinements);
     }
 

@@ -113,6 +113,10 @@ namespace softgrain
     DoFTools::make_sparsity_pattern(dofs, dsp, hanging_nodes, true);
     tangent.reinit(dsp);
     u.reinit(dofs.n_dofs());
+    // J~ = 1 and p = 0: consistent with u = 0
+    cell_state.reinit(tria.n_active_cells() * 2 * n_pressure_functions);
+    condensation_cache.clear();
+    condensation_cache_valid = false;
   }
 
   template <int dim>
@@ -147,13 +151,12 @@ namespace softgrain
     const unsigned int p_degree = fe_parameters.degree - 1;
     const unsigned int n_q      = quadrature.size();
 
-    FullMatrix<double> cell_matrix(n_u, n_u), G(n_u, n_p), M(n_p, n_p), M_inv(n_p, n_p),
-        H(n_p, n_p), B(n_p, n_p), GB(n_u, n_p), tmp(n_p, n_p);
+    FullMatrix<double> cell_matrix(n_u, n_u), G(n_u, n_p), H(n_p, n_p), GB(n_u, n_p);
     Vector<double> cell_internal(n_u), cell_scale(n_u), cell_rhs(n_u), b_J(n_p), b_p(n_p),
-        J_coef(n_p), p_coef(n_p);
+        r_J(n_p), r_p(n_p), Hr(n_p), condensed_force(n_u);
     std::vector<types::global_dof_index> local_dofs(n_u);
     std::vector<Tensor<2, dim>>          grad_u(n_q);
-    std::vector<double>                  J(n_q), J_tilde(n_q), p(n_q);
+    std::vector<double>                  J(n_q), J_minus_1(n_q), J_tilde(n_q), p(n_q);
     std::vector<Tensor<2, dim>>          F(n_q);
     std::vector<unsigned int>            component(n_u);
     for (unsigned int i = 0; i < n_u; ++i)
@@ -195,7 +198,11 @@ namespace softgrain
 
         if (three_field)
           {
-            // cell-wise L2 projections: J~ = Pi(det F), p = Pi(U'(J~))
+            // cell-wise L2 projections: J~ - 1 = Pi(det F - 1), p = Pi(U'(J~)), in a
+            // basis of P_{k-1} orthonormalised (modified Gram-Schmidt, twice) in the
+            // discrete L2 product of this cell, so no mass matrix is inverted: on
+            // distorted cells the monomial mass matrix has condition numbers that
+            // turned round-off into a residual floor above the Newton tolerance.
             {
               const Point<dim> center = cell->center();
               const double     h      = cell->diameter();
@@ -209,26 +216,48 @@ namespace softgrain
                       N_p(a++, q) =
                           std::pow(xi, double(total - j)) * std::pow(eta, double(j));
                 }
-            }
-            M   = 0;
-            b_J = 0;
-            for (unsigned int q = 0; q < n_q; ++q)
               for (unsigned int a = 0; a < n_p; ++a)
-                {
-                  const double Na = N_p(a, q) * fe_values.JxW(q);
-                  b_J(a) += J[q] * Na;
-                  for (unsigned int b = 0; b < n_p; ++b)
-                    M(a, b) += Na * N_p(b, q);
-                }
-            M_inv.invert(M);
-            M_inv.vmult(J_coef, b_J);
+                for (unsigned int pass = 0; pass < 2; ++pass)
+                  {
+                    for (unsigned int b = 0; b < a; ++b)
+                      {
+                        double projection = 0;
+                        for (unsigned int q = 0; q < n_q; ++q)
+                          projection += N_p(a, q) * N_p(b, q) * fe_values.JxW(q);
+                        for (unsigned int q = 0; q < n_q; ++q)
+                          N_p(a, q) -= projection * N_p(b, q);
+                      }
+                    double norm_sqr = 0;
+                    for (unsigned int q = 0; q < n_q; ++q)
+                      norm_sqr += N_p(a, q) * N_p(a, q) * fe_values.JxW(q);
+                    const double inverse_norm = 1.0 / std::sqrt(norm_sqr);
+                    for (unsigned int q = 0; q < n_q; ++q)
+                      N_p(a, q) *= inverse_norm;
+                  }
+            }
+            const unsigned int offset = cell->active_cell_index() * 2 * n_p;
+            b_J                       = 0;
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                // det(I + grad u) - 1 without the cancellation of det F - 1
+                const Tensor<2, dim> &Du = grad_u[q];
+                J_minus_1[q] =
+                    Du[0][0] + Du[1][1] + Du[0][0] * Du[1][1] - Du[0][1] * Du[1][0];
+                for (unsigned int a = 0; a < n_p; ++a)
+                  b_J(a) += J_minus_1[q] * N_p(a, q) * fe_values.JxW(q);
+              }
             b_p = 0;
             H   = 0;
             for (unsigned int q = 0; q < n_q; ++q)
               {
-                J_tilde[q] = 0;
+                double J_tilde_minus_1 = 0;
+                p[q]                   = 0;
                 for (unsigned int a = 0; a < n_p; ++a)
-                  J_tilde[q] += J_coef(a) * N_p(a, q);
+                  {
+                    J_tilde_minus_1 += cell_state(offset + a) * N_p(a, q);
+                    p[q] += cell_state(offset + n_p + a) * N_p(a, q);
+                  }
+                J_tilde[q] = 1.0 + J_tilde_minus_1;
                 if (!(J_tilde[q] > 0.0))
                   {
                     status.admissible = false;
@@ -244,12 +273,14 @@ namespace softgrain
                       H(a, b) += d2U * Na * N_p(b, q);
                   }
               }
-            M_inv.vmult(p_coef, b_p);
-            for (unsigned int q = 0; q < n_q; ++q)
+            // cell residuals r_J = int N (J - J~), r_p = int N (U'(J~) - p)
+            for (unsigned int a = 0; a < n_p; ++a)
               {
-                p[q] = 0;
-                for (unsigned int a = 0; a < n_p; ++a)
-                  p[q] += p_coef(a) * N_p(a, q);
+                r_J(a) = b_J(a) - cell_state(offset + a);
+                r_p(a) = b_p(a) - cell_state(offset + n_p + a);
+                status.cell_residual_sqr +=
+                    law.shear_modulus() * law.shear_modulus() * r_J(a) * r_J(a) +
+                    r_p(a) * r_p(a);
               }
             G = 0;
           }
@@ -272,7 +303,8 @@ namespace softgrain
 
             const double JxW = fe_values.JxW(q);
             status.energy += (three_field ? law.isochoric_energy(F[q]) +
-                                                law.volumetric_energy(J_tilde[q])
+                                                law.volumetric_energy(J_tilde[q]) +
+                                                p[q] * (J_minus_1[q] + 1.0 - J_tilde[q])
                                           : law.energy(F[q])) *
                              JxW;
             Tensor<2, dim> JF_iT;
@@ -296,12 +328,12 @@ namespace softgrain
                             s += A[ci][Jd][c][L] * grad_i[Jd];
                           A_grad[i][c][L] = s * JxW;
                         }
-                    if (three_field)
-                      {
-                        const double g = (JF_iT[ci] * grad_i) * JxW;
-                        for (unsigned int a = 0; a < n_p; ++a)
-                          G(i, a) += g * N_p(a, q);
-                      }
+                  }
+                if (three_field)
+                  {
+                    const double g = (JF_iT[ci] * grad_i) * JxW;
+                    for (unsigned int a = 0; a < n_p; ++a)
+                      G(i, a) += g * N_p(a, q);
                   }
               }
             if (need_matrix)
@@ -326,12 +358,33 @@ namespace softgrain
                 cell_matrix(i, j) = cell_matrix(j, i);
             if (three_field)
               {
-                // K += G M^-1 H M^-1 G^T
-                M_inv.mmult(tmp, H);
-                tmp.mmult(B, M_inv);
-                G.mmult(GB, B);
+                // K += G H G^T (the pressure basis is orthonormal: M = I)
+                G.mmult(GB, H);
                 GB.mTmult(cell_matrix, G, true);
               }
+          }
+        if (three_field)
+          {
+            // condensed residual: f_ext - f_int - G (H r_J + r_p)
+            H.vmult(Hr, r_J);
+            Hr += r_p;
+            G.vmult(condensed_force, Hr);
+            cell_rhs -= condensed_force;
+            // keep G, H, r_J, r_p for cell_field_increment()
+            const std::size_t block = n_u * n_p + n_p * n_p + 2 * n_p;
+            if (condensation_cache.size() != tria.n_active_cells() * block)
+              condensation_cache.resize(tria.n_active_cells() * block);
+            double *c = condensation_cache.data() + cell->active_cell_index() * block;
+            for (unsigned int i = 0; i < n_u; ++i)
+              for (unsigned int a = 0; a < n_p; ++a)
+                *c++ = G(i, a);
+            for (unsigned int a = 0; a < n_p; ++a)
+              for (unsigned int b = 0; b < n_p; ++b)
+                *c++ = H(a, b);
+            for (unsigned int a = 0; a < n_p; ++a)
+              *c++ = r_J(a);
+            for (unsigned int a = 0; a < n_p; ++a)
+              *c++ = r_p(a);
           }
 
         if (!load.tractions.empty())
@@ -370,8 +423,52 @@ namespace softgrain
       }
     if (matrix)
       matrix->compress(VectorOperation::add);
-    status.force_scale = std::sqrt(status.force_scale);
+    status.force_scale       = std::sqrt(status.force_scale);
+    status.energy_is_merit   = !three_field;
+    condensation_cache_valid = three_field;
     return status;
+  }
+
+  template <int dim>
+  Vector<double>
+  DeformableBody<dim>::cell_field_increment(const Vector<double> &du) const
+  {
+    Vector<double> increment(cell_state.size());
+    if (cell_state.size() == 0)
+      return increment;
+    Assert(condensation_cache_valid,
+           ExcMessage("cell_field_increment() needs a preceding three-field assemble()"));
+    const unsigned int  n_u = fe.n_dofs_per_cell(), n_p = n_pressure_functions;
+    const std::size_t   block = n_u * n_p + n_p * n_p + 2 * n_p;
+    Vector<double>      du_cell(n_u);
+    std::vector<double> dJ(n_p);
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        cell->get_dof_values(du, du_cell);
+        const unsigned int c      = cell->active_cell_index();
+        const double      *G      = condensation_cache.data() + c * block;
+        const double      *H      = G + n_u * n_p;
+        const double      *r_J    = H + n_p * n_p;
+        const double      *r_p    = r_J + n_p;
+        const std::size_t  offset = c * 2 * n_p;
+        // dJ~ = G^T du + r_J, dp = H dJ~ + r_p
+        for (unsigned int a = 0; a < n_p; ++a)
+          {
+            double s = r_J[a];
+            for (unsigned int i = 0; i < n_u; ++i)
+              s += G[i * n_p + a] * du_cell(i);
+            dJ[a]                 = s;
+            increment(offset + a) = s;
+          }
+        for (unsigned int a = 0; a < n_p; ++a)
+          {
+            double s = r_p[a];
+            for (unsigned int b = 0; b < n_p; ++b)
+              s += H[a * n_p + b] * dJ[b];
+            increment(offset + n_p + a) = s;
+          }
+      }
+    return increment;
   }
 
   template <int dim>

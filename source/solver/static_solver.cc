@@ -134,7 +134,9 @@ namespace softgrain
                             Result       &result) const
   {
     NewtonOutcome                   outcome;
-    Vector<double>                 &u = body.displacement();
+    Vector<double>                 &u     = body.displacement();
+    Vector<double>                 &cells = body.cell_fields();
+    Vector<double>                  cells_base, d_cells;
     TrilinosWrappers::SparseMatrix &K = body.tangent_matrix();
     Vector<double>                  rhs(u.size()), du(u.size()), trial(u.size());
     AffineConstraints<double>       constraints;
@@ -163,7 +165,12 @@ namespace softgrain
         outcome.failure = "initial state not admissible (J <= 0)";
         return finish();
       }
-    double       residual       = free_norm(rhs, constraints);
+    // merit: displacement residual and (three-field) the cell residuals together
+    auto merit = [&](const AssemblyStatus &s) {
+      const double r = free_norm(rhs, constraints);
+      return std::sqrt(r * r + s.cell_residual_sqr);
+    };
+    double       residual       = merit(outcome.status);
     const double residual_ref   = std::max(residual, 1e-300);
     double       update_ref     = 0;
     double       accepted_scale = outcome.status.force_scale;
@@ -195,6 +202,8 @@ namespace softgrain
         solve_timer.stop();
         outcome.linear_iterations += linear_solver.last_iterations();
         constraints.distribute(du);
+        d_cells    = body.cell_field_increment(du);
+        cells_base = cells;
 
         double       alpha    = 1.0;
         bool         accepted = false;
@@ -204,14 +213,17 @@ namespace softgrain
           {
             trial = u;
             trial.add(alpha, du);
+            cells = cells_base;
+            cells.add(alpha, d_cells);
             outcome.status = assemble_at(trial);
             if (outcome.status.admissible)
               {
                 // backtrack only if both the potential energy (Armijo) and the residual
                 // norm get worse: near equilibrium the energy change is below round-off
-                const double r = free_norm(rhs, constraints);
+                const double r = merit(outcome.status);
                 const bool   energy_decrease =
-                    slope > 0 && outcome.status.energy <= energy - 1e-4 * alpha * slope;
+                    outcome.status.energy_is_merit && slope > 0 &&
+                    outcome.status.energy <= energy - 1e-4 * alpha * slope;
                 if (dirichlet_pending || !settings.line_search || energy_decrease ||
                     r <= (1.0 - 1e-4 * alpha) * residual ||
                     r <= settings.residual_tolerance * residual_ref)
@@ -237,12 +249,15 @@ namespace softgrain
                                   ? "line search found no decrease of the residual"
                                   : "line search could not avoid J <= 0";
             // leave the state as it was; the caller restores the step
+            cells = cells_base;
             return finish();
           }
         u.swap(trial);
         accepted_scale     = outcome.status.force_scale;
         outcome.iterations = it;
 
+        // (the cell fields converge with u: their increments are G^T du + residuals
+        // that the merit already measures)
         const double update = alpha * du.l2_norm();
         if (it == 1 || update_ref == 0.0)
           update_ref = std::max(update, 1e-300);
@@ -314,13 +329,14 @@ namespace softgrain
     double         increment     = max_increment;
     double         load_factor   = 0.0;
     unsigned int   step          = 0;
-    Vector<double> backup, previous_state;
+    Vector<double> backup, previous_state, backup_cells, previous_cells;
     double         previous_increment = 0;
 
     while (load_factor < 1.0 - 1e-14)
       {
         const double target = std::min(1.0, load_factor + increment);
         backup              = body.displacement();
+        backup_cells        = body.cell_fields();
         // predictor: linear extrapolation of the last converged increment
         if (previous_increment > 0)
           {
@@ -328,7 +344,13 @@ namespace softgrain
             predicted.add((target - load_factor) / previous_increment, backup);
             predicted.add(-(target - load_factor) / previous_increment, previous_state);
             if (body.jacobian_range(predicted).admissible)
-              body.displacement() = predicted;
+              {
+                body.displacement() = predicted;
+                body.cell_fields().add((target - load_factor) / previous_increment,
+                                       backup_cells);
+                body.cell_fields().add(-(target - load_factor) / previous_increment,
+                                       previous_cells);
+              }
           }
         const NewtonOutcome outcome =
             newton(body, dirichlet_values, load, target, linear_solver, result);
@@ -336,6 +358,7 @@ namespace softgrain
         if (!outcome.converged)
           {
             body.displacement() = backup;
+            body.cell_fields()  = backup_cells;
             std::ostringstream s;
             s << "cut: load step " << load_factor << " -> " << target << " failed ("
               << outcome.failure << "); retrying with increment " << increment / 2;
@@ -352,6 +375,7 @@ namespace softgrain
             continue;
           }
         previous_state     = backup;
+        previous_cells     = backup_cells;
         previous_increment = target - load_factor;
         load_factor        = target;
         StepReport report;

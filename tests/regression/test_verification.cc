@@ -98,11 +98,21 @@ TEST(Annulus, DisplacementFormulationLocks)
 
 TEST(Annulus, CavityClosureFinishesByCuttingSteps)
 {
+  // lambda_a = 0.3 in one load step: the three-field Newton gets there directly
   auto       scene  = make_scene("prm/verification/annulus_cavity_closure.prm", "");
-  const auto result = scene->run_case(2, 3, false);
-  EXPECT_GT(result.cuts, 0u);
-  EXPECT_GT(result.min_J, 0.0);
-  EXPECT_LT(result.error_quantity, 2e-2);
+  const auto direct = scene->run_case(2, 3, false);
+  EXPECT_EQ(direct.cuts, 0u);
+  EXPECT_GT(direct.min_J, 0.0);
+  EXPECT_LT(direct.error_quantity, 5e-3);
+
+  // with Newton limited to 4 iterations the step fails and is cut; the run still
+  // finishes, at the same answer
+  auto       limited = make_scene("prm/verification/annulus_cavity_closure.prm",
+                            "subsection Newton\n set Max iterations = 4\nend\n");
+  const auto cut     = limited->run_case(2, 3, false);
+  EXPECT_GT(cut.cuts, 0u);
+  EXPECT_GT(cut.steps, 1u);
+  EXPECT_NEAR(cut.quantity, direct.quantity, 1e-8 * std::abs(direct.quantity));
 }
 
 TEST(CookMembrane, ThreeFieldQ2ConvergesToPublishedValue)
@@ -110,6 +120,20 @@ TEST(CookMembrane, ThreeFieldQ2ConvergesToPublishedValue)
   auto       scene  = make_scene("prm/verification/cook_membrane.prm", "");
   const auto result = scene->run_case(2, 4, false);
   EXPECT_NEAR(result.quantity, 6.9083, 0.005 * 6.9083);
+}
+
+TEST(CookMembrane, DegreesThreeAndFourConverge)
+{
+  // k = 4 used to stall at tiny loads: the monomial pressure mass matrix of the
+  // distorted cells was inverted (round-off floor above the tolerance)
+  auto scene = make_scene("prm/verification/cook_membrane.prm", "");
+  for (const unsigned int k : {3u, 4u})
+    {
+      const auto result = scene->run_case(k, 2, false);
+      EXPECT_EQ(result.cuts, 0u) << "k=" << k;
+      EXPECT_LE(result.newton_iterations, 5u * result.steps) << "k=" << k;
+      EXPECT_NEAR(result.quantity, 6.9083, 0.005 * 6.9083) << "k=" << k;
+    }
 }
 
 TEST(CookMembrane, DisplacementQ1Locks)
@@ -126,20 +150,14 @@ TEST(ManufacturedSolution, CompressibleRatesForDegrees1To4)
 {
   auto scene = make_scene("prm/verification/manufactured_compressible.prm", "");
   const std::map<unsigned int, std::pair<unsigned int, unsigned int>> levels = {
-      {1, {3, 4}}, {2, {2, 3}}, {3, {2, 3}}, {4, {2, 3}}};
+      {1, {3, 4}}, {2, {3, 4}}, {3, {2, 3}}, {4, {2, 3}}};
   for (const auto &[k, pair] : levels)
     {
       const auto coarse = scene->run_case(k, pair.first, false);
       const auto fine   = scene->run_case(k, pair.second, false);
-      // at least the optimal orders k+1 (L2) and k (H1), less 0.2; on this disk mesh
-      // k = 3, 4 converge faster than optimal (about k + 1.45 in L2) up to 5 refinements
-      EXPECT_GT(rate(coarse.error_L2, fine.error_L2), k + 1.0 - 0.2) << "k=" << k;
-      EXPECT_GT(rate(coarse.error_H1, fine.error_H1), k - 0.2) << "k=" << k;
-      if (k <= 2)
-        {
-          EXPECT_NEAR(rate(coarse.error_L2, fine.error_L2), k + 1.0, 0.2) << "k=" << k;
-          EXPECT_NEAR(rate(coarse.error_H1, fine.error_H1), double(k), 0.2) << "k=" << k;
-        }
+      // the optimal orders k+1 (L2) and k (H1), within 0.2
+      EXPECT_NEAR(rate(coarse.error_L2, fine.error_L2), k + 1.0, 0.2) << "k=" << k;
+      EXPECT_NEAR(rate(coarse.error_H1, fine.error_H1), double(k), 0.2) << "k=" << k;
     }
 }
 
@@ -152,15 +170,9 @@ TEST(ManufacturedSolution, NearlyIncompressibleThreeFieldRatesForDegrees2To4)
     {
       const auto coarse = scene->run_case(k, pair.first, false);
       const auto fine   = scene->run_case(k, pair.second, false);
-      // at least the optimal orders k+1 (L2) and k (H1), less 0.2; on this disk mesh
-      // k = 3, 4 converge faster than optimal (about k + 1.45 in L2) up to 5 refinements
-      EXPECT_GT(rate(coarse.error_L2, fine.error_L2), k + 1.0 - 0.2) << "k=" << k;
-      EXPECT_GT(rate(coarse.error_H1, fine.error_H1), k - 0.2) << "k=" << k;
-      if (k <= 2)
-        {
-          EXPECT_NEAR(rate(coarse.error_L2, fine.error_L2), k + 1.0, 0.2) << "k=" << k;
-          EXPECT_NEAR(rate(coarse.error_H1, fine.error_H1), double(k), 0.2) << "k=" << k;
-        }
+      // the optimal orders k+1 (L2) and k (H1), within 0.2
+      EXPECT_NEAR(rate(coarse.error_L2, fine.error_L2), k + 1.0, 0.2) << "k=" << k;
+      EXPECT_NEAR(rate(coarse.error_H1, fine.error_H1), double(k), 0.2) << "k=" << k;
     }
 }
 
@@ -175,17 +187,16 @@ TEST(StiffCases, AnnulusAndCookConvergeForKappaOverMu1e1To1e6)
       EXPECT_LE(a.newton_iterations, 8u * a.steps) << "kappa/mu = " << ratio;
       // the compressible answer approaches the incompressible one as kappa/mu grows
       if (ratio <= 1e4)
-        EXPECT_LT(a.error_quantity, previous_error);
+        {
+          EXPECT_LT(a.error_quantity, previous_error);
+        }
       previous_error = a.error_quantity;
 
-      // Cook finishes for every ratio; above 1e4 it needs step cuts (see README)
+      // Cook: the three-field Newton's iteration count does not grow with kappa/mu
       auto cook = make_scene("prm/verification/cook_membrane.prm", kappa_over_mu(ratio));
       const auto c = cook->run_case(2, 3, false);
-      if (ratio <= 1e4)
-        {
-          EXPECT_EQ(c.cuts, 0u) << "kappa/mu = " << ratio;
-          EXPECT_LE(c.newton_iterations, 10u * c.steps) << "kappa/mu = " << ratio;
-        }
+      EXPECT_EQ(c.cuts, 0u) << "kappa/mu = " << ratio;
+      EXPECT_LE(c.newton_iterations, 5u * c.steps) << "kappa/mu = " << ratio;
       EXPECT_GT(c.quantity, 5.0);
       EXPECT_GT(c.min_J, 0.0);
     }

@@ -67,20 +67,33 @@ namespace softgrain
     /// sum over DoFs of (sum_q (|P| + kappa) |grad N| JxW)^2, square-rooted: the size
     /// of the terms whose cancellation forms the residual, for its round-off floor
     double force_scale = 0.0;
-    /// potential energy int psi dV - load_factor f_ext . u (three-field: psi_iso(F) +
-    /// U(J~)); the reduced residual is its negative gradient
+    /// displacement formulation: potential energy int psi dV - load_factor f_ext . u,
+    /// whose negative gradient is the residual. Three-field: the Hu-Washizu functional
+    /// int psi_iso + U(J~) + p (J - J~) dV - work, a saddle point, so not a merit.
     double energy = 0.0;
+    /// whether @p energy may be used as a line-search merit (minimum at equilibrium)
+    bool energy_is_merit = true;
+    /// three-field: sum over cells of (mu |r_J|)^2 + |r_p|^2 with the cell residuals
+    /// r_J = int N (J - J~) dV and r_p = int N (U'(J~) - p) dV (units of force);
+    /// add to the squared displacement residual to judge convergence
+    double cell_residual_sqr = 0.0;
   };
 
   /// One hyperelastic body on its own Triangulation and DoFHandler (total Lagrangian,
-  /// plane strain). The global unknown is the displacement only: in the three-field
-  /// formulation the dilatation J~ = Pi(det F) and pressure p = Pi(U'(J~)) are L2
-  /// projections onto DGP_{k-1} computed cell by cell from u, so the residual is a
-  /// function of u alone and its exact Jacobian is the statically condensed matrix
-  ///   K = K_uu + G M^-1 H M^-1 G^T      (step-44's condensation, no stored state).
+  /// plane strain). The global unknown is the displacement only. In the three-field
+  /// formulation the dilatation J~ and the pressure p are cell unknowns kept in the body
+  /// (cell_fields()), as in step-44: Newton linearises all three equations
+  ///   R_u = int (P_iso + p J F^-T) : grad N - f_ext,  r_J = int N (J - J~),
+  ///   r_p = int N (U'(J~) - p),
+  /// and condenses (dJ~, dp) per cell, so the global system is
+  ///   (K_uu + G H G^T) du = -R_u - G (H r_J + r_p),
+  /// followed by dJ~ = G^T du + r_J, dp = H dJ~ + r_p (cell_field_increment()). The
+  /// constraint J~ = Pi(det F) is only met at convergence; eliminating it exactly
+  /// instead turns the reduced problem into a penalty of stiffness kappa and Newton's
+  /// basin shrinks like mu/kappa (Cook's membrane needed 20 step cuts at 1e6).
   /// The pressure/dilatation space is P_{k-1} in real coordinates (complete on curved
-  /// cells, as FE_DGPNonparametric), with monomials of (x - x_cell) / h_cell so that
-  /// the cell mass matrix stays well conditioned far from the origin.
+  /// cells, as FE_DGPNonparametric), orthonormalised per cell in the discrete L2
+  /// product (so the cell mass matrix is the identity and never inverted).
   template <int dim> class DeformableBody
   {
   public:
@@ -170,6 +183,26 @@ namespace softgrain
              Vector<double>                  *rhs,
              Vector<double>                  *internal_force) const;
 
+    /// Three-field: per active cell, the coefficients of J~ - 1 and then of p in the
+    /// cell's orthonormal P_{k-1} basis (empty for the displacement formulation).
+    /// Part of the state: save and restore it together with displacement().
+    Vector<double> &
+    cell_fields()
+    {
+      return cell_state;
+    }
+    const Vector<double> &
+    cell_fields() const
+    {
+      return cell_state;
+    }
+
+    /// Three-field: the increment of cell_fields() that goes with the displacement
+    /// increment @p du of a Newton step, from the cell matrices of the last assemble().
+    /// Empty for the displacement formulation.
+    Vector<double>
+    cell_field_increment(const Vector<double> &du) const;
+
     /// Range of det F over the quadrature points (false if some J <= 0).
     AssemblyStatus
     jacobian_range(const Vector<double> &state) const;
@@ -207,5 +240,10 @@ namespace softgrain
     AffineConstraints<double>      hanging_nodes;
     TrilinosWrappers::SparseMatrix tangent;
     Vector<double>                 u;
+    Vector<double>                 cell_state;
+    /// per cell, from the last assemble(): G (n_u x n_p), H (n_p x n_p),
+    /// r_J, r_p; the Newton step's cell increments are recovered from them
+    mutable std::vector<double> condensation_cache;
+    mutable bool                condensation_cache_valid = false;
   };
 } // namespace softgrain
