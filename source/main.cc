@@ -1,5 +1,6 @@
 // softgrain: soft granular assemblies with deal.II and non-smooth contact dynamics.
 #include <softgrain/base/exceptions.h>
+#include <softgrain/contact/nlgs_solver.h>
 #include <softgrain/scene/scene.h>
 
 #include <deal.II/base/mpi.h>
@@ -8,8 +9,12 @@
 #include <boost/property_tree/ptree.hpp>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <string>
 
 namespace
 {
@@ -44,7 +49,96 @@ namespace
   {
     std::cerr << "usage: softgrain FILE.prm       run the scene the file describes\n"
                  "       softgrain --print-parameters   every parameter with default, "
-                 "range and documentation\n";
+                 "range and documentation\n"
+                 "       softgrain --solve-fc2d FILE.dat [--tolerance T] "
+                 "[--max-iterations N] [--relaxation W] [--output FILE.csv]\n"
+                 "                 solve a Siconos fc2d problem with the NLGS\n";
+  }
+
+  double
+  number_option(const std::string &name,
+                const char        *text,
+                const double       low,
+                const double       high)
+  {
+    try
+      {
+        std::size_t  used  = 0;
+        const double value = std::stod(text, &used);
+        if (used == std::strlen(text) && value >= low && value <= high)
+          return value;
+      }
+    catch (const std::exception &)
+      {
+      }
+    std::ostringstream s;
+    s << "option " << name << ": '" << text << "' is not a number in [" << low << ", "
+      << high << "]";
+    throw softgrain::InputError(s.str());
+  }
+
+  /// softgrain --solve-fc2d FILE [options]: one line of results, optionally r and u.
+  int
+  solve_fc2d(const int argc, char **argv)
+  {
+    if (argc < 3)
+      throw softgrain::InputError("--solve-fc2d needs a problem file");
+    const std::string                 file = argv[2];
+    softgrain::NlgsSolver::Parameters parameters;
+    parameters.max_iterations = 100000;
+    std::string output;
+    for (int a = 3; a < argc; a += 2)
+      {
+        const std::string option = argv[a];
+        if (a + 1 >= argc)
+          throw softgrain::InputError("option " + option + " needs a value");
+        if (option == "--tolerance")
+          parameters.tolerance = number_option(option, argv[a + 1], 1e-16, 1);
+        else if (option == "--max-iterations")
+          parameters.max_iterations =
+              static_cast<unsigned int>(number_option(option, argv[a + 1], 1, 1e8));
+        else if (option == "--relaxation")
+          parameters.relaxation = number_option(option, argv[a + 1], 0.05, 1.95);
+        else if (option == "--output")
+          output = argv[a + 1];
+        else
+          throw softgrain::InputError("unknown option " + option + " for --solve-fc2d");
+      }
+    const softgrain::FrictionContactProblem problem = softgrain::read_fc2d(file);
+    Eigen::VectorXd                         r, u;
+    const auto result = softgrain::NlgsSolver(parameters).solve(problem, r, u);
+    double     sum_rn = 0;
+    for (unsigned int i = 0; i < problem.n_contacts; ++i)
+      sum_rn += r(2 * i);
+    std::cout << "contacts=" << problem.n_contacts << " iterations=" << result.iterations
+              << std::setprecision(6) << " error=" << result.error
+              << " seconds=" << result.seconds << std::setprecision(16)
+              << " sum_rn=" << sum_rn << std::endl;
+    if (!output.empty())
+      {
+        std::ostringstream csv;
+        csv << "contact,r_n,r_t,u_n,u_t\n" << std::setprecision(17);
+        for (unsigned int i = 0; i < problem.n_contacts; ++i)
+          csv << i << ',' << r(2 * i) << ',' << r(2 * i + 1) << ',' << u(2 * i) << ','
+              << u(2 * i + 1) << '\n';
+        // through a temporary file, so an earlier output is never left half written
+        const std::string temporary = output + ".tmp";
+        {
+          std::ofstream out(temporary);
+          out << csv.str();
+          if (!out)
+            throw softgrain::InputError("cannot write --output file '" + output + "'");
+        }
+        std::filesystem::rename(temporary, output);
+      }
+    if (!result.converged)
+      {
+        std::cerr << "softgrain: failed: NLGS did not reach the tolerance "
+                  << parameters.tolerance << " in " << result.iterations << " sweeps"
+                  << std::endl;
+        return 1;
+      }
+    return 0;
   }
 } // namespace
 
@@ -65,6 +159,8 @@ main(int argc, char **argv)
           print_parameter_tree(tree, "", std::cout);
           return 0;
         }
+      if (argc >= 2 && std::strcmp(argv[1], "--solve-fc2d") == 0)
+        return solve_fc2d(argc, argv);
       if (argc != 2 || argv[1][0] == '-')
         {
           print_usage();

@@ -15,7 +15,8 @@ function(softgrain_add_test_executable name)
   deal_ii_setup_target(${name})
 endfunction()
 
-softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc)
+softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc
+                              unit/test_contact_solver.cc)
 gtest_discover_tests(unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
 softgrain_add_test_executable(verification_tests regression/test_verification.cc)
@@ -28,3 +29,11 @@ add_test(NAME cli.print_parameters_and_include
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_parameters.sh $<TARGET_FILE:softgrain>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.bad_input cli.print_parameters_and_include PROPERTIES LABELS "cli")
+
+# the NLGS on Siconos' fc2d problems against Siconos' enumeration / Lemke solves
+# (skipped when ../shared/fc2d or python3-siconos is absent)
+add_test(NAME fc2d.against_siconos
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fc2d_against_siconos.py
+                 $<TARGET_FILE:softgrain> ${CMAKE_SOURCE_DIR}/../shared/fc2d)
+set_tests_properties(fc2d.against_siconos PROPERTIES LABELS "fc2d" SKIP_RETURN_CODE 77
+                     TIMEOUT 900)

@@ -87,5 +87,27 @@ else
   echo "FAIL unreadable_file: status $status"; cat stderr.txt; failures=$((failures+1))
 fi
 
-echo "$((9 - failures)) passed, $failures failed"
+# --solve-fc2d: unreadable problem, bad option value, unknown option, malformed file
+expect_cli_error() { # name, expected text, arguments...
+  local name="$1" text="$2"
+  shift 2
+  "$softgrain" "$@" > stdout.txt 2> stderr.txt
+  local status=$?
+  if [ "$status" = 2 ] && grep -q -- "$text" stderr.txt && [ "$(wc -l < stderr.txt)" = 1 ]; then
+    echo "ok   $name: $(cat stderr.txt)"
+  else
+    echo "FAIL $name: status $status"; cat stderr.txt; failures=$((failures+1))
+  fi
+}
+printf '2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n' > truncated.dat
+printf '2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n0.3\n' > good.dat
+expect_cli_error fc2d_missing_file "missing.dat" --solve-fc2d missing.dat
+expect_cli_error fc2d_bad_tolerance "tolerance" --solve-fc2d good.dat --tolerance abc
+expect_cli_error fc2d_unknown_option "--frobnicate" --solve-fc2d good.dat --frobnicate 1
+expect_cli_error fc2d_truncated "unexpected end of file" --solve-fc2d truncated.dat
+echo "precious" > solution.csv
+expect_cli_error fc2d_output_kept "tolerance" --solve-fc2d good.dat --tolerance 7 --output solution.csv
+[ "$(cat solution.csv)" = "precious" ] || { echo "FAIL fc2d_output_kept: overwritten"; failures=$((failures+1)); }
+
+echo "$((14 - failures)) passed, $failures failed"
 [ "$failures" = 0 ]

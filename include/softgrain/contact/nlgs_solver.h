@@ -1,0 +1,50 @@
+#pragma once
+
+#include <softgrain/contact/friction_contact_problem.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace softgrain
+{
+  /// Non-linear Gauss-Seidel over the contacts of a FrictionContactProblem (Moreau,
+  /// Jean): each contact's 2x2 Signorini-Coulomb problem is solved exactly with the
+  /// others frozen, sweeps repeat until the natural-map error (DESIGN.md) is below the
+  /// tolerance. One sweep costs O(nnz(W)).
+  class NlgsSolver
+  {
+  public:
+    struct Parameters
+    {
+      double       tolerance      = 1e-8;
+      unsigned int max_iterations = 10000;
+      double       relaxation     = 1.0;
+      unsigned int check_interval = 1;
+
+      /// subsection "Contact solver"
+      static void
+      declare(dealii::ParameterHandler &prm);
+      void
+      parse(dealii::ParameterHandler &prm);
+    };
+
+    struct Result
+    {
+      unsigned int iterations = 0; ///< sweeps done
+      double       error      = 0; ///< natural-map error of the answer
+      double       seconds    = 0;
+      bool         converged  = false;
+    };
+
+    explicit NlgsSolver(const Parameters &parameters);
+
+    /// Solves @p problem starting from @p r (warm start; resized to zero if its size
+    /// does not match). On return @p r holds the impulses and @p u = W r + q.
+    Result
+    solve(const FrictionContactProblem &problem,
+          Eigen::VectorXd              &r,
+          Eigen::VectorXd              &u) const;
+
+  private:
+    Parameters settings;
+  };
+} // namespace softgrain

@@ -1,0 +1,124 @@
+#include <softgrain/contact/local_coulomb_solver.h>
+#include <softgrain/contact/nlgs_solver.h>
+
+#include <deal.II/base/timer.h>
+
+#include <vector>
+
+namespace softgrain
+{
+  void
+  NlgsSolver::Parameters::declare(dealii::ParameterHandler &prm)
+  {
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    prm.enter_subsection("Contact solver");
+    prm.declare_entry("Tolerance",
+                      "1e-8",
+                      Double(1e-16, 1),
+                      "Natural-map error ||r - P_K(r - (u + mu |u_t| e_n))|| / "
+                      "max(||r||, ||u||, ||q||) at which the NLGS stops [-].");
+    prm.declare_entry("Max iterations",
+                      "10000",
+                      Integer(1, 100000000),
+                      "Largest number of NLGS sweeps over all contacts [-].");
+    prm.declare_entry("Relaxation",
+                      "1.0",
+                      Double(0.05, 1.95),
+                      "Relaxation factor omega of the NLGS update r <- (1 - omega) r + "
+                      "omega r_local (projected back on the cone) [-].");
+    prm.declare_entry("Error check interval",
+                      "1",
+                      Integer(1, 1000),
+                      "Sweeps between two evaluations of the natural-map error [-].");
+    prm.leave_subsection();
+  }
+
+  void
+  NlgsSolver::Parameters::parse(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Contact solver");
+    tolerance      = prm.get_double("Tolerance");
+    max_iterations = prm.get_integer("Max iterations");
+    relaxation     = prm.get_double("Relaxation");
+    check_interval = prm.get_integer("Error check interval");
+    prm.leave_subsection();
+  }
+
+  NlgsSolver::NlgsSolver(const Parameters &parameters)
+      : settings(parameters)
+  {
+  }
+
+  NlgsSolver::Result
+  NlgsSolver::solve(const FrictionContactProblem &problem,
+                    Eigen::VectorXd              &r,
+                    Eigen::VectorXd              &u) const
+  {
+    dealii::Timer      timer;
+    const unsigned int nc = problem.n_contacts;
+    const auto        &W  = problem.W;
+    if (r.size() != 2 * nc)
+      r = Eigen::VectorXd::Zero(2 * nc);
+
+    // diagonal 2x2 blocks
+    std::vector<Eigen::Matrix2d> diagonal(nc, Eigen::Matrix2d::Zero());
+    for (unsigned int i = 0; i < nc; ++i)
+      for (unsigned int a = 0; a < 2; ++a)
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(W, 2 * i + a);
+             it;
+             ++it)
+          if (it.col() / 2 == i)
+            diagonal[i](a, it.col() % 2) = it.value();
+
+    Result result;
+    u            = W * r + problem.q;
+    result.error = natural_map_error(problem, r, u);
+    if (result.error <= settings.tolerance)
+      {
+        result.converged = true;
+        result.seconds   = timer.wall_time();
+        return result;
+      }
+
+    const double omega = settings.relaxation;
+    for (unsigned int sweep = 1; sweep <= settings.max_iterations; ++sweep)
+      {
+        for (unsigned int i = 0; i < nc; ++i)
+          {
+            // free velocity of contact i with the others' current impulses
+            Eigen::Vector2d b = problem.q.segment<2>(2 * i);
+            for (unsigned int a = 0; a < 2; ++a)
+              for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(
+                       W, 2 * i + a);
+                   it;
+                   ++it)
+                b(a) += it.value() * r(it.col());
+            const Eigen::Vector2d ri = r.segment<2>(2 * i);
+            b -= diagonal[i] * ri;
+            const LocalContactSolution local =
+                solve_local_contact(diagonal[i], b, problem.mu(i));
+            if (omega == 1.0)
+              r.segment<2>(2 * i) = local.r;
+            else
+              r.segment<2>(2 * i) = project_on_coulomb_cone(
+                  (1.0 - omega) * ri + omega * local.r, problem.mu(i));
+          }
+        result.iterations = sweep;
+        if (sweep % settings.check_interval == 0 || sweep == settings.max_iterations)
+          {
+            u            = W * r + problem.q;
+            result.error = natural_map_error(problem, r, u);
+            if (result.error <= settings.tolerance)
+              {
+                result.converged = true;
+                break;
+              }
+          }
+      }
+    u              = W * r + problem.q;
+    result.error   = natural_map_error(problem, r, u);
+    result.seconds = timer.wall_time();
+    return result;
+  }
+} // namespace softgrain

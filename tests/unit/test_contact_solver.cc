@@ -1,0 +1,228 @@
+// The contact solver: the exact local 2x2 Signorini-Coulomb solve, the fc2d reader and
+// the NLGS on the real Siconos problems in ../shared/fc2d/, each checked against an
+// independent solve (enumeration of all status combinations, or the trivial solution).
+#include <softgrain/base/exceptions.h>
+#include <softgrain/contact/friction_contact_problem.h>
+#include <softgrain/contact/local_coulomb_solver.h>
+#include <softgrain/contact/nlgs_solver.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+using namespace softgrain;
+
+namespace
+{
+  const std::string fc2d_folder = std::string(SOFTGRAIN_SOURCE_DIR) + "/../shared/fc2d/";
+
+  /// The problem file, or an empty string (the test then skips) where the shared folder
+  /// is absent.
+  std::string
+  fc2d_file(const std::string &name)
+  {
+    const std::string path = fc2d_folder + name;
+    return std::filesystem::exists(path) ? path : std::string();
+  }
+
+  /// Independent solve by enumeration: every combination of the four branches per
+  /// contact gives a linear system; the admissible solutions are kept.
+  std::vector<Eigen::VectorXd>
+  enumerate_solutions(const FrictionContactProblem &problem)
+  {
+    const unsigned int           nc = problem.n_contacts, n = 2 * nc;
+    const Eigen::MatrixXd        W = Eigen::MatrixXd(problem.W);
+    std::vector<Eigen::VectorXd> solutions;
+    unsigned int                 combinations = 1;
+    for (unsigned int i = 0; i < nc; ++i)
+      combinations *= 4;
+    for (unsigned int c = 0; c < combinations; ++c)
+      {
+        Eigen::MatrixXd           A = Eigen::MatrixXd::Zero(n, n);
+        Eigen::VectorXd           b = Eigen::VectorXd::Zero(n);
+        std::vector<unsigned int> status(nc);
+        for (unsigned int i = 0, code = c; i < nc; ++i, code /= 4)
+          status[i] = code % 4;
+        for (unsigned int i = 0; i < nc; ++i)
+          {
+            const unsigned int N = 2 * i, T = 2 * i + 1;
+            if (status[i] == 0) // open
+              A(N, N) = A(T, T) = 1;
+            else if (status[i] == 1) // stick: u = 0
+              {
+                A.row(N) = W.row(N);
+                A.row(T) = W.row(T);
+                b(N)     = -problem.q(N);
+                b(T)     = -problem.q(T);
+              }
+            else // slide: u_n = 0, r_t = s mu r_n
+              {
+                const double s = status[i] == 2 ? 1.0 : -1.0;
+                A.row(N)       = W.row(N);
+                b(N)           = -problem.q(N);
+                A(T, T)        = 1;
+                A(T, N)        = -s * problem.mu(i);
+              }
+          }
+        const Eigen::VectorXd r = A.fullPivLu().solve(b);
+        if ((A * r - b).norm() > 1e-10 * (1 + b.norm()))
+          continue;
+        const Eigen::VectorXd u = W * r + problem.q;
+        if (natural_map_error(problem, r, u) < 1e-12)
+          solutions.push_back(r);
+      }
+    return solutions;
+  }
+} // namespace
+
+TEST(LocalContact, EachBranchInClosedForm)
+{
+  const Eigen::Matrix2d W  = (Eigen::Matrix2d() << 2.0, 0.3, 0.3, 1.0).finished();
+  const double          mu = 0.4;
+  // separating: open
+  auto open = solve_local_contact(W, Eigen::Vector2d(0.5, 1.0), mu);
+  EXPECT_EQ(open.status, ContactStatus::open);
+  EXPECT_EQ(open.r.norm(), 0.0);
+  // approaching with small tangential velocity: stick, u = 0, r = -W^-1 b inside K
+  const Eigen::Vector2d b_stick(-1.0, -0.1);
+  auto                  stick = solve_local_contact(W, b_stick, mu);
+  EXPECT_EQ(stick.status, ContactStatus::stick);
+  EXPECT_LT((W * stick.r + b_stick).norm(), 1e-14);
+  EXPECT_LT(std::abs(stick.r(1)), mu * stick.r(0));
+  // approaching with large tangential velocity: slides, r_t = -mu r_n sign(u_t)
+  for (const double bt : {5.0, -5.0})
+    {
+      const Eigen::Vector2d b(-1.0, bt);
+      auto                  slide = solve_local_contact(W, b, mu);
+      EXPECT_EQ(slide.status,
+                bt > 0 ? ContactStatus::slide_forward : ContactStatus::slide_backward);
+      const Eigen::Vector2d u = W * slide.r + b;
+      EXPECT_NEAR(u(0), 0.0, 1e-14);
+      EXPECT_GT(u(1) * bt, 0.0);
+      EXPECT_NEAR(slide.r(1), -mu * slide.r(0) * (bt > 0 ? 1 : -1), 1e-14);
+      EXPECT_LT(slide.residual, 1e-14);
+    }
+}
+
+TEST(LocalContact, RandomProblemsAreSolvedExactly)
+{
+  std::mt19937                           generator(42);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (unsigned int trial = 0; trial < 2000; ++trial)
+    {
+      Eigen::Matrix2d L;
+      L << 1 + std::abs(uniform(generator)), 0, uniform(generator),
+          0.1 + std::abs(uniform(generator));
+      const Eigen::Matrix2d W = L * L.transpose();
+      const Eigen::Vector2d b(uniform(generator), 3 * uniform(generator));
+      const double          mu    = 1.0 + uniform(generator);
+      const auto            local = solve_local_contact(W, b, mu);
+      EXPECT_LT(local_natural_map_residual(local.r, W * local.r + b, mu), 1e-13)
+          << "trial " << trial;
+    }
+}
+
+TEST(Fc2dReader, BadFilesNameTheProblem)
+{
+  const std::string path = std::filesystem::temp_directory_path() / "softgrain_bad.dat";
+  auto expect_error      = [&](const std::string &content, const std::string &what) {
+    std::ofstream(path) << content;
+    try
+      {
+        read_fc2d(path);
+        ADD_FAILURE() << "no error for: " << what;
+      }
+    catch (const InputError &error)
+      {
+        EXPECT_NE(std::string(error.what()).find(what), std::string::npos)
+            << error.what();
+      }
+  };
+  expect_error("3\n1\n0\n", "dimension");
+  expect_error("2\n1\n0\n2\n3\n", "W must be 2 x 2");
+  expect_error("2\n1\n0\n2\n2\n2 2\n1 0\n0 x\n", "'x' is not a finite number");
+  expect_error("2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n", "unexpected end of file");
+  expect_error("2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n-0.5\n", "negative");
+  expect_error("2\n1\n7\n2\n2\n", "unknown storage kind 7");
+  EXPECT_THROW(read_fc2d("/nonexistent/problem.dat"), InputError);
+  std::filesystem::remove(path);
+}
+
+TEST(Nlgs, SliderCrankTwoContactsAgainstEnumeration)
+{
+  const std::string file = fc2d_file("FC2D_SliderCrankLagrangian00000.dat");
+  if (file.empty())
+    GTEST_SKIP() << fc2d_folder << " is absent";
+  const auto problem = read_fc2d(file);
+  ASSERT_EQ(problem.n_contacts, 2u);
+
+  NlgsSolver::Parameters parameters;
+  parameters.tolerance      = 1e-10;
+  parameters.max_iterations = 100000;
+  Eigen::VectorXd r, u;
+  const auto      result = NlgsSolver(parameters).solve(problem, r, u);
+  EXPECT_TRUE(result.converged);
+  EXPECT_LE(result.error, 1e-10);
+
+  const auto solutions = enumerate_solutions(problem);
+  ASSERT_FALSE(solutions.empty());
+  // velocities of every exact solution agree with the NLGS ones
+  for (const auto &exact : solutions)
+    {
+      const Eigen::VectorXd u_exact = problem.W * exact + problem.q;
+      EXPECT_LT(natural_map_error(problem, exact, u_exact), 1e-12);
+      EXPECT_LT((u - u_exact).norm(), 1e-8 * std::max(1.0, u_exact.norm()));
+    }
+}
+
+TEST(Nlgs, GranularFlow667ContactsAgainstTrivialSolution)
+{
+  const std::string file = fc2d_file("fc2d_granularflowonwall_00667_00000.dat");
+  if (file.empty())
+    GTEST_SKIP() << fc2d_folder << " is absent";
+  const auto problem = read_fc2d(file);
+  ASSERT_EQ(problem.n_contacts, 667u);
+
+  NlgsSolver::Parameters parameters;
+  parameters.tolerance = 1e-10;
+  Eigen::VectorXd r, u;
+  const auto      result = NlgsSolver(parameters).solve(problem, r, u);
+  EXPECT_TRUE(result.converged);
+  EXPECT_LE(result.error, 1e-10);
+  // independent: q vanishes up to round-off (|q| ~ 4e-18 while W ~ 1e3), so r = 0,
+  // u = q solves it to an absolute natural-map residual of |q|; the NLGS answer must be
+  // that solution up to round-off of the data's scale (relative errors are meaningless
+  // here: the error is normalised by max(|r|, |u|, |q|) ~ 4e-18)
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2 * problem.n_contacts);
+  const double          absolute_residual =
+      natural_map_error(problem, zero, problem.q) * problem.q.norm();
+  EXPECT_LE(absolute_residual, problem.q.norm());
+  EXPECT_LT(problem.q.norm(), 1e-15);
+  EXPECT_LT(r.norm(), 1e-15);
+  EXPECT_LT((u - problem.q).norm(), 1e-15);
+}
+
+TEST(Nlgs, GranularFlow2020ContactsReaches1e6)
+{
+  const std::string file = fc2d_file("fc2d_granularflowonwall_02020_00213.dat");
+  if (file.empty())
+    GTEST_SKIP() << fc2d_folder << " is absent";
+  const auto problem = read_fc2d(file);
+  ASSERT_EQ(problem.n_contacts, 2020u);
+  EXPECT_EQ(problem.W.nonZeros(), 20616);
+
+  NlgsSolver::Parameters parameters;
+  parameters.tolerance      = 1e-6;
+  parameters.max_iterations = 20000;
+  Eigen::VectorXd r, u;
+  const auto      result = NlgsSolver(parameters).solve(problem, r, u);
+  EXPECT_TRUE(result.converged);
+  EXPECT_LE(result.error, 1e-6);
+  // the answer is a solution in every contact to that accuracy: u = W r + q, r in K
+  for (unsigned int i = 0; i < problem.n_contacts; ++i)
+    EXPECT_LE(std::abs(r(2 * i + 1)), problem.mu(i) * r(2 * i) + 1e-15);
+  // (the comparison with an independent pivoting solve, Siconos' Lemke, is in
+  // tests/cli/test_fc2d_against_siconos.py)
+}
