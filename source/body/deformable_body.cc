@@ -4,13 +4,17 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 
 namespace softgrain
 {
@@ -549,6 +553,82 @@ namespace softgrain
     data_out.write_vtu(out);
     if (!out)
       throw SolverFailure("cannot write '" + filename + "'");
+  }
+
+  template <int dim>
+  void
+  DeformableBody<dim>::assemble_mass_matrix(const double                    density,
+                                            TrilinosWrappers::SparseMatrix &mass) const
+  {
+    mass.reinit(tangent);
+    mass = 0;
+    FEValues<dim> fe_values(
+        *mapping_q, fe, quadrature, update_values | update_JxW_values);
+    const unsigned int                   n_u = fe.n_dofs_per_cell();
+    FullMatrix<double>                   cell_mass(n_u, n_u);
+    std::vector<types::global_dof_index> local_dofs(n_u);
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        cell_mass = 0;
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          for (unsigned int i = 0; i < n_u; ++i)
+            {
+              const unsigned int ci = fe.system_to_component_index(i).first;
+              for (unsigned int j = 0; j < n_u; ++j)
+                if (fe.system_to_component_index(j).first == ci)
+                  cell_mass(i, j) += density * fe_values.shape_value(i, q) *
+                                     fe_values.shape_value(j, q) * fe_values.JxW(q);
+            }
+        cell->get_dof_indices(local_dofs);
+        hanging_nodes.distribute_local_to_global(cell_mass, local_dofs, mass);
+      }
+    mass.compress(VectorOperation::add);
+  }
+
+  template <int dim>
+  std::vector<typename DeformableBody<dim>::BoundaryNode>
+  DeformableBody<dim>::boundary_nodes() const
+  {
+    std::map<types::global_dof_index, Point<dim>> support;
+    DoFTools::map_dofs_to_support_points(*mapping_q, dofs, support);
+    const IndexSet boundary = DoFTools::extract_boundary_dofs(dofs);
+    // pair the x and y DoFs of each boundary support point
+    std::map<std::pair<long, long>, BoundaryNode> by_position;
+    Point<dim>                                    centre;
+    for (const auto &vertex : tria.get_vertices())
+      centre += vertex / double(tria.n_vertices());
+    const double scale = GridTools::diameter(tria);
+    // component of each DoF: from the cells (a DoF's component is fixed by the FESystem)
+    std::vector<unsigned int>            component(dofs.n_dofs());
+    std::vector<types::global_dof_index> local_dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        cell->get_dof_indices(local_dofs);
+        for (unsigned int i = 0; i < local_dofs.size(); ++i)
+          component[local_dofs[i]] = fe.system_to_component_index(i).first;
+      }
+    for (const auto dof : boundary)
+      {
+        if (hanging_nodes.is_constrained(dof))
+          continue;
+        const Point<dim> &x       = support.at(dof);
+        const auto        key     = std::make_pair(std::lround(x[0] / scale * 1e9),
+                                        std::lround(x[1] / scale * 1e9));
+        BoundaryNode     &node    = by_position[key];
+        node.reference_position   = x;
+        node.dofs[component[dof]] = dof;
+      }
+    std::vector<BoundaryNode> nodes;
+    for (const auto &entry : by_position)
+      nodes.push_back(entry.second);
+    std::sort(
+        nodes.begin(), nodes.end(), [&](const BoundaryNode &a, const BoundaryNode &b) {
+          const Tensor<1, dim> da = a.reference_position - centre,
+                               db = b.reference_position - centre;
+          return std::atan2(da[1], da[0]) < std::atan2(db[1], db[0]);
+        });
+    return nodes;
   }
 
   template class DeformableBody<2>;

@@ -31,6 +31,19 @@ namespace softgrain
                       "1",
                       Integer(1, 1000),
                       "Sweeps between two evaluations of the natural-map error [-].");
+    prm.declare_entry(
+        "Method",
+        "auto",
+        dealii::Patterns::Selection("nlgs|lemke|auto"),
+        "Contact solver in time steps: nlgs (non-linear Gauss-Seidel), lemke "
+        "(exact pivoting on the Stewart-Trinkle LCP, dense), auto (Lemke up "
+        "to 'Lemke maximum contacts', NLGS beyond and if Lemke fails). A "
+        "body pressed by pressure-controlled walls makes W nearly rank-one "
+        "per wall, where Gauss-Seidel converges very slowly.");
+    prm.declare_entry("Lemke maximum contacts",
+                      "300",
+                      Integer(1, 100000),
+                      "Largest contact set that 'auto' gives to Lemke [-].");
     prm.leave_subsection();
   }
 
@@ -38,10 +51,12 @@ namespace softgrain
   NlgsSolver::Parameters::parse(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Contact solver");
-    tolerance      = prm.get_double("Tolerance");
-    max_iterations = prm.get_integer("Max iterations");
-    relaxation     = prm.get_double("Relaxation");
-    check_interval = prm.get_integer("Error check interval");
+    tolerance          = prm.get_double("Tolerance");
+    max_iterations     = prm.get_integer("Max iterations");
+    relaxation         = prm.get_double("Relaxation");
+    check_interval     = prm.get_integer("Error check interval");
+    method             = prm.get("Method");
+    lemke_max_contacts = prm.get_integer("Lemke maximum contacts");
     prm.leave_subsection();
   }
 

@@ -1,5 +1,6 @@
 #include <softgrain/base/exceptions.h>
 #include <softgrain/scene/scene.h>
+#include <softgrain/scene/single_particle_scene.h>
 #include <softgrain/scene/verification_scene.h>
 
 #include <fstream>
@@ -15,10 +16,12 @@ namespace softgrain
       prm.declare_entry(
           "Scene",
           "annulus",
-          Patterns::Selection("annulus|cook_membrane|manufactured_solution"),
+          Patterns::Selection(
+              "annulus|cook_membrane|manufactured_solution|single_particle"),
           "What to run: annulus (exact thick-cylinder solution), "
           "cook_membrane (published benchmark), manufactured_solution "
-          "(convergence rates).");
+          "(convergence rates), single_particle (one disk compressed in a box by four "
+          "walls).");
       prm.declare_entry("Output directory",
                         "out",
                         Patterns::DirectoryName(),
@@ -32,11 +35,14 @@ namespace softgrain
                         "with the displacement and J - 1.");
       prm.leave_subsection();
       VerificationScene::declare(prm);
+      SingleParticleScene::declare(prm);
     }
 
     std::unique_ptr<Scene>
     create(ParameterHandler &prm)
     {
+      if (prm.get("Scene") == "single_particle")
+        return std::make_unique<SingleParticleScene>(prm, &std::cout);
       return std::make_unique<VerificationScene>(prm, &std::cout);
     }
 

@@ -13,9 +13,11 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace softgrain
 {
@@ -202,6 +204,23 @@ namespace softgrain
     /// Empty for the displacement formulation.
     Vector<double>
     cell_field_increment(const Vector<double> &du) const;
+
+    /// Consistent mass matrix rho int N . N dX (reference configuration), with the
+    /// sparsity of tangent_matrix() so that the two can be added.
+    void
+    assemble_mass_matrix(double density, TrilinosWrappers::SparseMatrix &mass) const;
+
+    /// A support point of the boundary: its reference position and its two DoFs.
+    struct BoundaryNode
+    {
+      Point<dim>                               reference_position;
+      std::array<types::global_dof_index, dim> dofs;
+    };
+
+    /// All boundary support points (vertices and, for k >= 2, face nodes): the contact
+    /// candidates of the body, sorted by angle around the body's centre.
+    std::vector<BoundaryNode>
+    boundary_nodes() const;
 
     /// Range of det F over the quadrature points (false if some J <= 0).
     AssemblyStatus

@@ -4,6 +4,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <string>
+
 namespace softgrain
 {
   /// Non-linear Gauss-Seidel over the contacts of a FrictionContactProblem (Moreau,
@@ -19,6 +21,10 @@ namespace softgrain
       unsigned int max_iterations = 10000;
       double       relaxation     = 1.0;
       unsigned int check_interval = 1;
+      /// nlgs; lemke (exact pivoting, dense, small contact sets); auto (Lemke up to
+      /// 'Lemke maximum contacts' contacts, NLGS beyond and as fallback)
+      std::string  method             = "auto";
+      unsigned int lemke_max_contacts = 300;
 
       /// subsection "Contact solver"
       static void

@@ -46,6 +46,12 @@ namespace softgrain
     static double
     poisson_ratio_from_bulk_to_shear_ratio(double ratio);
 
+    /// Young's modulus E = 9 kappa mu / (3 kappa + mu) [Pa].
+    double
+    youngs_modulus() const
+    {
+      return 9.0 * kappa * mu / (3.0 * kappa + mu);
+    }
     double
     shear_modulus() const
     {

@@ -1,0 +1,478 @@
+#include <softgrain/analysis/single_particle_fit.h>
+#include <softgrain/base/exceptions.h>
+#include <softgrain/base/parameter_helpers.h>
+#include <softgrain/body/body_meshes.h>
+#include <softgrain/io/csv_table.h>
+#include <softgrain/io/json_summary.h>
+#include <softgrain/scene/single_particle_scene.h>
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/timer.h>
+
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+namespace softgrain
+{
+  void
+  SingleParticleScene::declare(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Single particle");
+    prm.declare_entry(
+        "Diameter", "1", Patterns::Double(1e-9, 1e9), "Disk diameter d [m].");
+    prm.declare_entry("Box side over diameter",
+                      "1",
+                      Patterns::Double(1, 10),
+                      "Initial box side / d [-]; 1 = the disk touches the four walls, "
+                      "phi_p0 = pi/4.");
+    prm.declare_entry("Target solid fraction",
+                      "0.9",
+                      Patterns::Double(0.1, 0.999),
+                      "Velocity mode: the walls close to the box of this solid fraction "
+                      "(disk reference area / box area) [-].");
+    prm.leave_subsection();
+    prm.enter_subsection("Pressure programme");
+    prm.declare_entry(
+        "Levels",
+        "",
+        Patterns::Anything(),
+        "Comma-separated P/E levels [-]; empty: the log-spaced range below.");
+    prm.declare_entry(
+        "Minimum P over E", "1e-4", Patterns::Double(1e-12, 10), "First P/E [-].");
+    prm.declare_entry(
+        "Maximum P over E", "0.5", Patterns::Double(1e-12, 10), "Last P/E [-].");
+    prm.declare_entry("Number of levels",
+                      "30",
+                      Patterns::Integer(1, 100000),
+                      "Log-spaced levels from the minimum to the maximum [-].");
+    prm.leave_subsection();
+    prm.enter_subsection("Equilibrium");
+    prm.declare_entry(
+        "Force tolerance",
+        "1e-4",
+        Patterns::Double(1e-14, 1),
+        "A level is in equilibrium when every pressure wall's contact force "
+        "matches P x length to this relative tolerance ... [-]");
+    prm.declare_entry("Position tolerance",
+                      "1e-9",
+                      Patterns::Double(1e-16, 1),
+                      "... and no wall moved more than this fraction of d in the last "
+                      "step [-].");
+    prm.declare_entry("Max steps per level",
+                      "500",
+                      Patterns::Integer(1, 10000000),
+                      "Time steps allowed per level before the run fails [-].");
+    prm.leave_subsection();
+    MoreauJeanIntegrator::Parameters::declare(prm);
+    NlgsSolver::Parameters::declare(prm);
+    WallParameters::declare(prm);
+  }
+
+  SingleParticleScene::SingleParticleScene(dealii::ParameterHandler &prm,
+                                           std::ostream             *log_)
+      : output(prm.get("Output directory"))
+      , law(1, 1)
+      , log(log_)
+  {
+    prm.enter_subsection("Output");
+    write_vtu = prm.get_bool("Write VTU");
+    prm.leave_subsection();
+    NeoHookeanPlaneStrain::Parameters material;
+    material.parse(prm);
+    law = NeoHookeanPlaneStrain::from_parameters(material);
+    fe_parameters.parse(prm);
+    time_parameters.parse(prm);
+    contact_parameters.parse(prm);
+    linear_parameters.parse(prm);
+    wall_parameters.parse(prm);
+
+    prm.enter_subsection("Mesh");
+    refinement            = prm.get_integer("Global refinement");
+    const double max_dofs = prm.get_double("Maximum DoFs");
+    prm.leave_subsection();
+    prm.enter_subsection("Single particle");
+    diameter   = prm.get_double("Diameter");
+    box_ratio  = prm.get_double("Box side over diameter");
+    target_phi = prm.get_double("Target solid fraction");
+    prm.leave_subsection();
+    prm.enter_subsection("Pressure programme");
+    const std::string list = prm.get("Levels");
+    if (!list.empty())
+      levels = parse_double_list(list, "Pressure programme/Levels", 1e-12, 10);
+    else
+      {
+        const double       low  = prm.get_double("Minimum P over E");
+        const double       high = prm.get_double("Maximum P over E");
+        const unsigned int n    = prm.get_integer("Number of levels");
+        if (high < low)
+          throw InputError("Pressure programme/Maximum P over E must not be below the "
+                           "minimum");
+        for (unsigned int i = 0; i < n; ++i)
+          levels.push_back(n == 1 ? low
+                                  : low * std::pow(high / low, double(i) / (n - 1)));
+      }
+    for (std::size_t i = 1; i < levels.size(); ++i)
+      if (levels[i] <= levels[i - 1])
+        throw InputError("Pressure programme/Levels must increase");
+    prm.leave_subsection();
+    prm.enter_subsection("Equilibrium");
+    force_tolerance    = prm.get_double("Force tolerance");
+    position_tolerance = prm.get_double("Position tolerance");
+    max_steps          = prm.get_integer("Max steps per level");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Refinement study");
+    if (prm.get_bool("Enabled"))
+      {
+        const auto degrees =
+            parse_unsigned_list(prm.get("Degrees"), "Refinement study/Degrees", 1, 4);
+        const auto refinements = parse_unsigned_list(
+            prm.get("Refinements"), "Refinement study/Refinements", 0, 10);
+        for (const unsigned int k : degrees)
+          for (const unsigned int r : refinements)
+            study.emplace_back(k, r);
+      }
+    prm.leave_subsection();
+    if (!study.empty() && wall_parameters.mode != RigidWall::Mode::velocity)
+      throw InputError("Refinement study/Enabled = true needs Walls/Mode = velocity "
+                       "(the study measures P/E at a fixed solid fraction)");
+    if (wall_parameters.mode == RigidWall::Mode::velocity &&
+        target_phi <= M_PI / 4 / (box_ratio * box_ratio))
+      throw InputError("Single particle/Target solid fraction must exceed the initial "
+                       "solid fraction pi/4 / (Box side over diameter)^2");
+    auto check = [&](const unsigned int k, const unsigned int r) {
+      const double dofs = 2.0 * std::pow(k * std::sqrt(5.0 * std::pow(4.0, r)) + 1, 2);
+      if (dofs > max_dofs)
+        throw InputError("parameter 'Mesh/Global refinement' = " + std::to_string(r) +
+                         " with degree " + std::to_string(k) +
+                         " exceeds 'Mesh/Maximum DoFs'");
+    };
+    check(fe_parameters.degree, refinement);
+    for (const auto &[k, r] : study)
+      check(k, r);
+  }
+
+  SingleParticleScene::RunResult
+  SingleParticleScene::run_case(const unsigned int k, const unsigned int level) const
+  {
+    dealii::Timer timer;
+    RunResult     result;
+    result.degree     = k;
+    result.refinement = level;
+
+    FiniteElementParameters fe = fe_parameters;
+    fe.degree                  = k;
+    DeformableBody<2> body(fe, law);
+    body_meshes::disk(body.triangulation(), Point<2>(), 0.5 * diameter, level);
+    body.setup();
+    result.cells        = body.triangulation().n_active_cells();
+    result.dofs         = body.n_dofs();
+    const double area_0 = body.current_volume(body.displacement());
+
+    // four walls: left, right, bottom, top; inward normals; the plane n.x = s
+    const double           half = 0.5 * box_ratio * diameter;
+    std::vector<RigidWall> walls(4);
+    const char            *names[4]      = {"left", "right", "bottom", "top"};
+    const double           normals[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (unsigned int w = 0; w < 4; ++w)
+      {
+        walls[w].name      = names[w];
+        walls[w].normal[0] = normals[w][0];
+        walls[w].normal[1] = normals[w][1];
+        walls[w].position  = -half;
+        walls[w].mode      = wall_parameters.mode;
+        walls[w].mass      = wall_parameters.mass;
+        walls[w].friction  = wall_parameters.friction;
+        walls[w].speed     = wall_parameters.speed;
+        // velocity mode: close to the box whose area is A_0 / target_phi
+        walls[w].target = -0.5 * std::sqrt(area_0 / target_phi);
+      }
+    auto width = [&]() {
+      return -(walls[0].position + walls[1].position);
+    };
+    auto height = [&]() {
+      return -(walls[2].position + walls[3].position);
+    };
+    auto set_lengths = [&]() {
+      walls[0].length = walls[1].length = height();
+      walls[2].length = walls[3].length = width();
+    };
+    set_lengths();
+    result.phi_0 = area_0 / (width() * height());
+
+    MoreauJeanIntegrator integrator(
+        body, walls, time_parameters, contact_parameters, linear_parameters, diameter);
+    const double E = law.youngs_modulus();
+
+    const bool pressure_mode = wall_parameters.mode == RigidWall::Mode::pressure;
+    const std::vector<double> programme =
+        pressure_mode ? levels : std::vector<double>{0.0};
+    double h = time_parameters.time_step;
+    for (std::size_t l = 0; l < programme.size(); ++l)
+      {
+        dealii::Timer level_timer;
+        LevelResult   row;
+        row.applied_P_over_E = programme[l];
+        for (auto &wall : walls)
+          wall.pressure = programme[l] * E;
+        double previous_force = -1;
+        bool   equilibrium    = false;
+        while (!equilibrium)
+          {
+            if (row.steps >= max_steps)
+              throw SolverFailure("level " + std::to_string(l + 1) +
+                                  " (P/E = " + std::to_string(programme[l]) +
+                                  ") not in equilibrium after " +
+                                  std::to_string(max_steps) + " steps");
+            std::vector<double> before(4);
+            for (unsigned int w = 0; w < 4; ++w)
+              before[w] = walls[w].position;
+            const auto report = integrator.step(h);
+            if (!report.converged)
+              {
+                ++row.cuts;
+                if (log)
+                  *log << "    cut: step of " << h << " s failed (" << report.failure
+                       << "); retrying with " << h / 2 << " s" << std::endl;
+                h /= 2;
+                if (h < time_parameters.min_time_step)
+                  throw SolverFailure("time step below the minimum at level " +
+                                      std::to_string(l + 1) + ": " + report.failure);
+                continue;
+              }
+            ++row.steps;
+            row.newton_iterations += report.newton_iterations;
+            row.nlgs_iterations += report.nlgs_iterations;
+            row.nlgs_error = report.nlgs_error;
+            row.J_min      = report.min_J;
+            row.J_max      = report.max_J;
+            row.max_penetration =
+                std::max(row.max_penetration, report.max_penetration / diameter);
+            set_lengths();
+            h = std::min(time_parameters.max_time_step, 1.5 * h);
+
+            // equilibrium: walls at rest and, in pressure mode, forces balanced
+            double moved = 0, imbalance = 0, force = 0;
+            for (unsigned int w = 0; w < 4; ++w)
+              {
+                moved =
+                    std::max(moved, std::abs(walls[w].position - before[w]) / diameter);
+                force += integrator.wall_contact_force(w) / walls[w].length / 4;
+                if (pressure_mode)
+                  imbalance = std::max(imbalance,
+                                       std::abs(integrator.wall_contact_force(w) -
+                                                walls[w].applied_force()) /
+                                           walls[w].applied_force());
+              }
+            if (!pressure_mode)
+              {
+                imbalance =
+                    previous_force > 0 ? std::abs(force - previous_force) / force : 1;
+                previous_force = force;
+              }
+            equilibrium = moved <= position_tolerance && imbalance <= force_tolerance;
+          }
+        double force = 0;
+        for (unsigned int w = 0; w < 4; ++w)
+          force += integrator.wall_contact_force(w) / walls[w].length / 4;
+        row.P_over_E    = force / E;
+        const double A  = body.current_volume(body.displacement());
+        row.phi         = A / (width() * height());
+        row.area_change = (A - area_0) / area_0;
+        row.seconds     = level_timer.wall_time();
+        for (unsigned int a = 0; a < integrator.nodes().size(); ++a)
+          row.shape.push_back(integrator.node_position(a));
+        result.levels.push_back(row);
+        if (log)
+          {
+            const double elapsed = timer.wall_time();
+            *log << "  level " << std::setw(3) << l + 1 << "/" << programme.size()
+                 << "  P/E " << std::setw(10) << std::setprecision(4) << row.P_over_E
+                 << "  phi " << std::setw(8) << std::setprecision(6) << row.phi
+                 << "  steps " << std::setw(3) << row.steps << "  newton " << std::setw(4)
+                 << row.newton_iterations << "  nlgs " << std::setw(6)
+                 << row.nlgs_iterations << "  J [" << std::setprecision(4) << row.J_min
+                 << ", " << row.J_max << "]  elapsed " << std::setprecision(3) << elapsed
+                 << " s  remaining ~" << elapsed / (l + 1) * (programme.size() - l - 1)
+                 << " s" << std::endl;
+          }
+      }
+    result.total_seconds = timer.wall_time();
+    return result;
+  }
+
+  namespace
+  {
+    /// K/E = phi dP/dphi by central differences in the level sequence
+    std::vector<double>
+    bulk_modulus(const std::vector<SingleParticleScene::LevelResult> &rows)
+    {
+      std::vector<double> K(rows.size(), 0.0);
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        {
+          const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < rows.size() ? i + 1 : i;
+          if (a != b && rows[b].phi != rows[a].phi)
+            K[i] = rows[i].phi * (rows[b].P_over_E - rows[a].P_over_E) /
+                   (rows[b].phi - rows[a].phi);
+        }
+      return K;
+    }
+  } // namespace
+
+  void
+  SingleParticleScene::run()
+  {
+    output.create();
+    if (!study.empty())
+      {
+        std::vector<RunResult> runs;
+        for (std::size_t i = 0; i < study.size(); ++i)
+          {
+            if (log)
+              *log << "[" << i + 1 << "/" << study.size() << "] k=" << study[i].first
+                   << " refinement=" << study[i].second << std::endl;
+            runs.push_back(run_case(study[i].first, study[i].second));
+          }
+        // error against the finest case (highest k, then highest refinement)
+        const auto &finest =
+            *std::max_element(runs.begin(), runs.end(), [](auto &a, auto &b) {
+              return a.dofs < b.dofs;
+            });
+        const double reference = finest.levels.back().P_over_E;
+        CsvTable     table({"degree",
+                            "refinement",
+                            "cells",
+                            "dofs",
+                            "error_L2",
+                            "error_H1",
+                            "error_quantity",
+                            "P_over_E",
+                            "phi",
+                            "newton_iterations",
+                            "assembly_seconds",
+                            "solve_seconds",
+                            "total_seconds"});
+        for (const auto &run : runs)
+          {
+            unsigned int newton = 0;
+            for (const auto &row : run.levels)
+              newton += row.newton_iterations;
+            table.new_row();
+            table.set("degree", run.degree);
+            table.set("refinement", run.refinement);
+            table.set("cells", run.cells);
+            table.set("dofs", double(run.dofs));
+            table.set("error_quantity",
+                      std::abs(run.levels.back().P_over_E - reference) / reference);
+            table.set("P_over_E", run.levels.back().P_over_E);
+            table.set("phi", run.levels.back().phi);
+            table.set("newton_iterations", newton);
+            table.set("assembly_seconds", run.assembly_seconds);
+            table.set("solve_seconds", run.solve_seconds);
+            table.set("total_seconds", run.total_seconds);
+          }
+        output.write_atomically("convergence.csv", table.to_string());
+        JsonSummary summary;
+        summary.set("reference_P_over_E", reference);
+        summary.set("reference_degree", finest.degree);
+        summary.set("reference_refinement", finest.refinement);
+        summary.set("target_solid_fraction", target_phi);
+        output.write_atomically("summary.json", summary.to_string());
+        return;
+      }
+
+    const RunResult     run = run_case(fe_parameters.degree, refinement);
+    const auto          K   = bulk_modulus(run.levels);
+    CsvTable            table({"level",
+                               "applied_P_over_E",
+                               "P_over_E",
+                               "phi",
+                               "eps_v",
+                               "K_over_E",
+                               "J_min",
+                               "J_max",
+                               "area_change",
+                               "max_penetration_over_d",
+                               "newton_iterations",
+                               "nlgs_iterations",
+                               "nlgs_error",
+                               "steps",
+                               "cuts",
+                               "seconds"});
+    CsvTable            shapes({"level", "node", "x", "y"});
+    std::vector<double> phi, P;
+    for (std::size_t l = 0; l < run.levels.size(); ++l)
+      {
+        const auto &row = run.levels[l];
+        table.new_row();
+        table.set("level", double(l + 1));
+        table.set("applied_P_over_E", row.applied_P_over_E);
+        table.set("P_over_E", row.P_over_E);
+        table.set("phi", row.phi);
+        table.set("eps_v", -std::log(run.phi_0 / row.phi));
+        table.set("K_over_E", K[l]);
+        table.set("J_min", row.J_min);
+        table.set("J_max", row.J_max);
+        table.set("area_change", row.area_change);
+        table.set("max_penetration_over_d", row.max_penetration);
+        table.set("newton_iterations", row.newton_iterations);
+        table.set("nlgs_iterations", row.nlgs_iterations);
+        table.set("nlgs_error", row.nlgs_error);
+        table.set("steps", row.steps);
+        table.set("cuts", row.cuts);
+        table.set("seconds", row.seconds);
+        for (std::size_t a = 0; a < row.shape.size(); ++a)
+          {
+            shapes.new_row();
+            shapes.set("level", double(l + 1));
+            shapes.set("node", double(a));
+            shapes.set("x", row.shape[a][0]);
+            shapes.set("y", row.shape[a][1]);
+          }
+        phi.push_back(row.phi);
+        P.push_back(row.P_over_E);
+      }
+    output.write_atomically("statistics.csv", table.to_string());
+    output.write_atomically("shapes.csv", shapes.to_string());
+
+    JsonSummary summary;
+    summary.set("phi_p0", run.phi_0);
+    summary.set("levels", static_cast<unsigned int>(run.levels.size()));
+    summary.set("final_P_over_E", run.levels.back().P_over_E);
+    summary.set("final_phi", run.levels.back().phi);
+    if (wall_parameters.mode == RigidWall::Mode::pressure && phi.size() >= 3)
+      {
+        const auto fit = fit_single_particle_law(phi, P, run.phi_0);
+        summary.set("b", fit.b);
+        summary.set("b_standard_error", fit.b_error);
+        summary.set("phi_pmax", fit.phi_max);
+        summary.set("phi_pmax_standard_error", fit.phi_max_error);
+        summary.set("fit_R2", fit.r_squared);
+        summary.set("fit_converged", fit.converged);
+        if (log)
+          *log << "fit: b = " << fit.b << " +- " << fit.b_error
+               << ", phi_pmax = " << fit.phi_max << " +- " << fit.phi_max_error
+               << ", R^2 = " << fit.r_squared << std::endl;
+      }
+    double       max_penetration = 0, max_area_change = 0;
+    unsigned int cuts = 0;
+    for (const auto &row : run.levels)
+      {
+        max_penetration = std::max(max_penetration, row.max_penetration);
+        max_area_change = std::max(max_area_change, std::abs(row.area_change));
+        cuts += row.cuts;
+      }
+    summary.set("max_penetration_over_d", max_penetration);
+    summary.set("max_area_change", max_area_change);
+    summary.set("step_cuts", cuts);
+    summary.set("degree", run.degree);
+    summary.set("refinement", run.refinement);
+    summary.set("dofs", static_cast<long>(run.dofs));
+    summary.set("kappa_over_mu", law.bulk_modulus() / law.shear_modulus());
+    summary.set("total_seconds", run.total_seconds);
+    output.write_atomically("summary.json", summary.to_string());
+  }
+} // namespace softgrain
