@@ -1,3 +1,8 @@
 add_executable(bench_single_body bench_single_body.cc)
 target_link_libraries(bench_single_body softgrain_core)
 deal_ii_setup_target(bench_single_body)
+
+add_executable(bench_contact bench_contact.cc)
+target_link_libraries(bench_contact softgrain_core)
+target_compile_definitions(bench_contact PRIVATE SOFTGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+deal_ii_setup_target(bench_contact)

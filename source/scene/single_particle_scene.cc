@@ -211,70 +211,86 @@ namespace softgrain
     const std::vector<double> programme =
         pressure_mode ? levels : std::vector<double>{0.0};
     double h = time_parameters.time_step;
+    // largest step that has not failed: the compressive geometric stiffness grows with
+    // P, so a step that once failed is not tried again (no cut-regrow cycles)
+    double h_cap = time_parameters.max_time_step;
     for (std::size_t l = 0; l < programme.size(); ++l)
       {
         dealii::Timer level_timer;
         LevelResult   row;
         row.applied_P_over_E = programme[l];
-        for (auto &wall : walls)
-          wall.pressure = programme[l] * E;
-        double previous_force = -1;
-        bool   equilibrium    = false;
-        while (!equilibrium)
+        // a large jump of P is applied in stages of at most a factor 1.5, each held to
+        // equilibrium (not recorded): light walls thrown at the body by a sudden load
+        // make the step fail
+        const double previous_level = l == 0 ? programme[0] : programme[l - 1];
+        double       stage          = previous_level;
+        do
           {
-            if (row.steps >= max_steps)
-              throw SolverFailure("level " + std::to_string(l + 1) +
-                                  " (P/E = " + std::to_string(programme[l]) +
-                                  ") not in equilibrium after " +
-                                  std::to_string(max_steps) + " steps");
-            std::vector<double> before(4);
-            for (unsigned int w = 0; w < 4; ++w)
-              before[w] = walls[w].position;
-            const auto report = integrator.step(h);
-            if (!report.converged)
+            stage = pressure_mode ? std::min(programme[l], 1.5 * stage) : 0.0;
+            for (auto &wall : walls)
+              wall.pressure = stage * E;
+            double previous_force = -1;
+            bool   equilibrium    = false;
+            while (!equilibrium)
               {
-                ++row.cuts;
-                if (log)
-                  *log << "    cut: step of " << h << " s failed (" << report.failure
-                       << "); retrying with " << h / 2 << " s" << std::endl;
-                h /= 2;
-                if (h < time_parameters.min_time_step)
-                  throw SolverFailure("time step below the minimum at level " +
-                                      std::to_string(l + 1) + ": " + report.failure);
-                continue;
-              }
-            ++row.steps;
-            row.newton_iterations += report.newton_iterations;
-            row.nlgs_iterations += report.nlgs_iterations;
-            row.nlgs_error = report.nlgs_error;
-            row.J_min      = report.min_J;
-            row.J_max      = report.max_J;
-            row.max_penetration =
-                std::max(row.max_penetration, report.max_penetration / diameter);
-            set_lengths();
-            h = std::min(time_parameters.max_time_step, 1.5 * h);
+                if (row.steps >= max_steps)
+                  throw SolverFailure("level " + std::to_string(l + 1) +
+                                      " (P/E = " + std::to_string(programme[l]) +
+                                      ") not in equilibrium after " +
+                                      std::to_string(max_steps) + " steps");
+                std::vector<double> before(4);
+                for (unsigned int w = 0; w < 4; ++w)
+                  before[w] = walls[w].position;
+                const auto report = integrator.step(h);
+                if (!report.converged)
+                  {
+                    ++row.cuts;
+                    if (log)
+                      *log << "    cut: step of " << h << " s failed (" << report.failure
+                           << "); retrying with " << h / 2 << " s" << std::endl;
+                    h_cap = std::min(h_cap, 0.75 * h);
+                    h /= 2;
+                    if (h < time_parameters.min_time_step)
+                      throw SolverFailure("time step below the minimum at level " +
+                                          std::to_string(l + 1) + ": " + report.failure);
+                    continue;
+                  }
+                ++row.steps;
+                row.newton_iterations += report.newton_iterations;
+                row.nlgs_iterations += report.nlgs_iterations;
+                row.contact_seconds += report.contact_seconds;
+                row.contact_solves += report.contact_solves;
+                row.nlgs_error = report.nlgs_error;
+                row.J_min      = report.min_J;
+                row.J_max      = report.max_J;
+                row.max_penetration =
+                    std::max(row.max_penetration, report.max_penetration / diameter);
+                set_lengths();
+                h = std::min(h_cap, 1.5 * h);
 
-            // equilibrium: walls at rest and, in pressure mode, forces balanced
-            double moved = 0, imbalance = 0, force = 0;
-            for (unsigned int w = 0; w < 4; ++w)
-              {
-                moved =
-                    std::max(moved, std::abs(walls[w].position - before[w]) / diameter);
-                force += integrator.wall_contact_force(w) / walls[w].length / 4;
-                if (pressure_mode)
-                  imbalance = std::max(imbalance,
-                                       std::abs(integrator.wall_contact_force(w) -
-                                                walls[w].applied_force()) /
-                                           walls[w].applied_force());
+                // equilibrium: walls at rest and, in pressure mode, forces balanced
+                double moved = 0, imbalance = 0, force = 0;
+                for (unsigned int w = 0; w < 4; ++w)
+                  {
+                    moved = std::max(moved,
+                                     std::abs(walls[w].position - before[w]) / diameter);
+                    force += integrator.wall_contact_force(w) / walls[w].length / 4;
+                    if (pressure_mode)
+                      imbalance = std::max(imbalance,
+                                           std::abs(integrator.wall_contact_force(w) -
+                                                    walls[w].applied_force()) /
+                                               walls[w].applied_force());
+                  }
+                if (!pressure_mode)
+                  {
+                    imbalance =
+                        previous_force > 0 ? std::abs(force - previous_force) / force : 1;
+                    previous_force = force;
+                  }
+                equilibrium = moved <= position_tolerance && imbalance <= force_tolerance;
               }
-            if (!pressure_mode)
-              {
-                imbalance =
-                    previous_force > 0 ? std::abs(force - previous_force) / force : 1;
-                previous_force = force;
-              }
-            equilibrium = moved <= position_tolerance && imbalance <= force_tolerance;
           }
+        while (stage < programme[l]);
         double force = 0;
         for (unsigned int w = 0; w < 4; ++w)
           force += integrator.wall_contact_force(w) / walls[w].length / 4;

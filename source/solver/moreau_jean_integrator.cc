@@ -2,6 +2,8 @@
 #include <softgrain/contact/lemke_solver.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
 
+#include <deal.II/base/timer.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -250,6 +252,7 @@ namespace softgrain
 
         // --- the contact problem u_c = W r + q in local (normal, tangent) coordinates
         NlgsSolver::Result contact_result;
+        dealii::Timer      contact_timer;
         if (nc > 0)
           {
             FrictionContactProblem problem;
@@ -312,6 +315,8 @@ namespace softgrain
             if (!solved && contact.method != "lemke")
               contact_result = nlgs.solve(problem, r, u_local);
             report.nlgs_iterations += contact_result.iterations;
+            report.contact_seconds += contact_timer.wall_time();
+            ++report.contact_solves;
             report.nlgs_error = contact_result.error;
             if (!contact_result.converged)
               return restore("NLGS did not converge (error " +

@@ -33,7 +33,8 @@ namespace softgrain
       double       J_min = 1, J_max = 1;
       double       max_penetration   = 0; ///< over d
       unsigned int newton_iterations = 0, nlgs_iterations = 0, steps = 0, cuts = 0;
-      double       nlgs_error = 0, seconds = 0;
+      double       nlgs_error = 0, seconds = 0, contact_seconds = 0;
+      unsigned int contact_solves = 0;
       std::vector<Point<2>> shape; ///< boundary node positions at equilibrium
     };
 

@@ -69,6 +69,8 @@ namespace softgrain
       double       min_J             = 1;
       double       max_J             = 1;
       double       kinetic_energy    = 0;
+      double       contact_seconds   = 0; ///< building W and solving the contact problem
+      unsigned int contact_solves    = 0;
     };
 
     MoreauJeanIntegrator(DeformableBody<2>              &body,

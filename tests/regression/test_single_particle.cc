@@ -1,0 +1,108 @@
+// The single-particle scene (one disk in a box of four pressure-controlled walls): the
+// equilibrium curve P(phi) does not depend on the dynamics' parameters, the contacts do
+// not penetrate, the disk keeps its area, and stiff materials reach P/E = 0.5.
+#include <softgrain/scene/scene.h>
+#include <softgrain/scene/single_particle_scene.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+using namespace softgrain;
+
+namespace
+{
+  /// The scene of prm/single_particle.prm on a coarser mesh (Q2, 80 cells) with 12
+  /// levels from 1e-3 to 0.5, plus @p overrides.
+  SingleParticleScene::RunResult
+  run(const std::string &overrides)
+  {
+    std::filesystem::current_path(SOFTGRAIN_SOURCE_DIR);
+    dealii::ParameterHandler prm;
+    scenes::declare_parameters(prm);
+    prm.parse_input("prm/single_particle.prm", "", false, false);
+    prm.parse_input_from_string(
+        "subsection Mesh\n set Global refinement = 2\nend\n"
+        "subsection Pressure programme\n set Minimum P over E = 1e-3\n"
+        " set Number of levels = 12\nend\n" +
+        overrides);
+    SingleParticleScene scene(prm, nullptr);
+    return scene.run_case(2, 2);
+  }
+
+  /// Largest relative difference in P between two equilibrium curves, comparing each
+  /// level of @p b with @p a interpolated (log P linear in phi) at the same phi.
+  double
+  pressure_difference(const SingleParticleScene::RunResult &a,
+                      const SingleParticleScene::RunResult &b)
+  {
+    double worst = 0;
+    for (const auto &level : b.levels)
+      for (std::size_t i = 0; i + 1 < a.levels.size(); ++i)
+        {
+          const auto &lo = a.levels[i], &hi = a.levels[i + 1];
+          if (level.phi >= lo.phi && level.phi <= hi.phi && hi.phi > lo.phi)
+            {
+              const double t = (level.phi - lo.phi) / (hi.phi - lo.phi);
+              const double p =
+                  std::exp((1 - t) * std::log(lo.P_over_E) + t * std::log(hi.P_over_E));
+              worst = std::max(worst, std::abs(p - level.P_over_E) / level.P_over_E);
+            }
+        }
+    return worst;
+  }
+
+  std::string
+  set(const std::string &subsection, const std::string &entry, const std::string &value)
+  {
+    return "subsection " + subsection + "\n set " + entry + " = " + value + "\nend\n";
+  }
+} // namespace
+
+TEST(SingleParticle, EquilibriumIndependentOfTimeStepDensityAndWallMass)
+{
+  const auto reference = run("");
+  ASSERT_EQ(reference.levels.size(), 12u);
+  for (const auto &level : reference.levels)
+    {
+      // contacts: no boundary node inside a wall by more than 1e-3 d
+      EXPECT_LT(level.max_penetration, 1e-3);
+      // the nearly incompressible disk keeps its area within 0.5 %
+      EXPECT_LT(std::abs(level.area_change), 5e-3);
+      // the walls' force balances the applied pressure
+      EXPECT_NEAR(level.P_over_E, level.applied_P_over_E, 1e-3 * level.applied_P_over_E);
+    }
+  for (std::size_t l = 1; l < reference.levels.size(); ++l)
+    EXPECT_GT(reference.levels[l].phi, reference.levels[l - 1].phi);
+
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"time step 1", set("Time integration", "Time step", "1")},
+      {"density 5", set("Time integration", "Density", "5")},
+      {"wall mass 0.1", set("Walls", "Mass", "0.1")},
+      {"wall mass 0.001", set("Walls", "Mass", "0.001")}};
+  for (const auto &[name, overrides] : variants)
+    {
+      const auto other = run(overrides);
+      ASSERT_EQ(other.levels.size(), reference.levels.size()) << name;
+      EXPECT_LT(pressure_difference(reference, other), 0.01) << name;
+      EXPECT_LT(pressure_difference(other, reference), 0.01) << name;
+    }
+}
+
+TEST(SingleParticle, StiffMaterialsReachHalfOfE)
+{
+  for (const double ratio : {1e3, 1e4, 1e5})
+    {
+      std::ostringstream material;
+      material << "subsection Material\n set Bulk to shear ratio = " << ratio
+               << "\nend\n";
+      const auto result = run(material.str());
+      ASSERT_EQ(result.levels.size(), 12u) << "kappa/mu = " << ratio;
+      EXPECT_NEAR(result.levels.back().P_over_E, 0.5, 1e-3) << "kappa/mu = " << ratio;
+      EXPECT_GT(result.levels.back().phi, 0.95) << "kappa/mu = " << ratio;
+      EXPECT_LT(std::abs(result.levels.back().area_change), 5e-3)
+          << "kappa/mu = " << ratio;
+    }
+}
