@@ -28,6 +28,25 @@ namespace softgrain
                       Patterns::Double(1, 10),
                       "Initial box side / d [-]; 1 = the disk touches the four walls, "
                       "phi_p0 = pi/4.");
+    prm.declare_entry(
+        "Configuration",
+        "box",
+        Patterns::Selection("box|plates"),
+        "box: four walls around the disk (the paper's test); plates: the "
+        "disk between a fixed bottom plate and a top plate pushed with a "
+        "force P per unit length, P/E from the pressure programme (the Hertz "
+        "check).");
+    prm.declare_entry("Contact refinements",
+                      "0",
+                      Patterns::Integer(0, 10),
+                      "Extra refinements of the cells near the initial contact points "
+                      "(hanging nodes are constrained) [-].");
+    prm.declare_entry(
+        "Contact refinement radius",
+        "0.2",
+        Patterns::Double(0, 1),
+        "Cells whose centre is closer than this fraction of d to an initial "
+        "contact point are refined, radius halved each time [-].");
     prm.declare_entry("Target solid fraction",
                       "0.9",
                       Patterns::Double(0.1, 0.999),
@@ -94,9 +113,12 @@ namespace softgrain
     const double max_dofs = prm.get_double("Maximum DoFs");
     prm.leave_subsection();
     prm.enter_subsection("Single particle");
-    diameter   = prm.get_double("Diameter");
-    box_ratio  = prm.get_double("Box side over diameter");
-    target_phi = prm.get_double("Target solid fraction");
+    diameter            = prm.get_double("Diameter");
+    box_ratio           = prm.get_double("Box side over diameter");
+    target_phi          = prm.get_double("Target solid fraction");
+    plates              = prm.get("Configuration") == "plates";
+    contact_refinements = prm.get_integer("Contact refinements");
+    contact_radius      = prm.get_double("Contact refinement radius");
     prm.leave_subsection();
     prm.enter_subsection("Pressure programme");
     const std::string list = prm.get("Levels");
@@ -167,6 +189,25 @@ namespace softgrain
     fe.degree                  = k;
     DeformableBody<2> body(fe, law);
     body_meshes::disk(body.triangulation(), Point<2>(), 0.5 * diameter, level);
+    {
+      // local refinement around the points where the disk first touches the walls
+      std::vector<Point<2>> touch = {Point<2>(0, -0.5 * diameter),
+                                     Point<2>(0, 0.5 * diameter)};
+      if (!plates)
+        {
+          touch.emplace_back(-0.5 * diameter, 0);
+          touch.emplace_back(0.5 * diameter, 0);
+        }
+      double radius = contact_radius * diameter;
+      for (unsigned int i = 0; i < contact_refinements; ++i, radius /= 2)
+        {
+          for (const auto &cell : body.triangulation().active_cell_iterators())
+            for (const auto &p : touch)
+              if (cell->center().distance(p) < radius)
+                cell->set_refine_flag();
+          body.triangulation().execute_coarsening_and_refinement();
+        }
+    }
     body.setup();
     result.cells        = body.triangulation().n_active_cells();
     result.dofs         = body.n_dofs();
@@ -190,6 +231,14 @@ namespace softgrain
         // velocity mode: close to the box whose area is A_0 / target_phi
         walls[w].target = -0.5 * std::sqrt(area_0 / target_phi);
       }
+    if (plates)
+      {
+        // side walls out of reach, bottom fixed, top pushed with force P per unit length
+        walls[0].position = walls[1].position = -10 * diameter;
+        walls[0].mode = walls[1].mode = walls[2].mode = RigidWall::Mode::fixed;
+        walls[2].position = walls[3].position = -0.5 * diameter;
+        walls[3].mode                         = RigidWall::Mode::pressure;
+      }
     auto width = [&]() {
       return -(walls[0].position + walls[1].position);
     };
@@ -197,6 +246,12 @@ namespace softgrain
       return -(walls[2].position + walls[3].position);
     };
     auto set_lengths = [&]() {
+      if (plates)
+        {
+          for (auto &wall : walls)
+            wall.length = 1.0; // force = "pressure" x 1: P per unit length
+          return;
+        }
       walls[0].length = walls[1].length = height();
       walls[2].length = walls[3].length = width();
     };
@@ -275,7 +330,7 @@ namespace softgrain
                     moved = std::max(moved,
                                      std::abs(walls[w].position - before[w]) / diameter);
                     force += integrator.wall_contact_force(w) / walls[w].length / 4;
-                    if (pressure_mode)
+                    if (walls[w].mode == RigidWall::Mode::pressure)
                       imbalance = std::max(imbalance,
                                            std::abs(integrator.wall_contact_force(w) -
                                                     walls[w].applied_force()) /
@@ -315,6 +370,29 @@ namespace softgrain
                  << " s  remaining ~" << elapsed / (l + 1) * (programme.size() - l - 1)
                  << " s" << std::endl;
           }
+      }
+    if (plates)
+      {
+        // contact half-width from the second moment of the nodal contact forces on each
+        // plate (a Hertz pressure has sum x^2 f / sum f = a^2 / 4), and the approach
+        double a_sqr = 0;
+        for (const unsigned int w : {2u, 3u})
+          {
+            double f = 0, fx = 0, fxx = 0;
+            for (const auto &contact : integrator.contacts())
+              if (contact.wall == w)
+                {
+                  const double x = integrator.node_position(contact.node)[0];
+                  f += contact.r(0);
+                  fx += contact.r(0) * x;
+                  fxx += contact.r(0) * x * x;
+                }
+            if (f > 0)
+              a_sqr += 0.5 * 4.0 * (fxx / f - (fx / f) * (fx / f));
+          }
+        result.hertz_half_width = std::sqrt(a_sqr);
+        result.approach         = diameter - height();
+        result.contact_nodes    = integrator.contacts().size();
       }
     result.total_seconds = timer.wall_time();
     return result;
@@ -381,13 +459,14 @@ namespace softgrain
             table.set("refinement", run.refinement);
             table.set("cells", run.cells);
             table.set("dofs", double(run.dofs));
-            table.set("error_quantity",
-                      std::abs(run.levels.back().P_over_E - reference) / reference);
+            if (&run != &finest) // the reference itself has no error to show
+              table.set("error_quantity",
+                        std::abs(run.levels.back().P_over_E - reference) / reference);
             table.set("P_over_E", run.levels.back().P_over_E);
             table.set("phi", run.levels.back().phi);
             table.set("newton_iterations", newton);
-            table.set("assembly_seconds", run.assembly_seconds);
-            table.set("solve_seconds", run.solve_seconds);
+            // assembly_seconds / solve_seconds stay empty: the integrator does not split
+            // its time that way (total_seconds is measured)
             table.set("total_seconds", run.total_seconds);
           }
         output.write_atomically("convergence.csv", table.to_string());
@@ -459,7 +538,7 @@ namespace softgrain
     summary.set("levels", static_cast<unsigned int>(run.levels.size()));
     summary.set("final_P_over_E", run.levels.back().P_over_E);
     summary.set("final_phi", run.levels.back().phi);
-    if (wall_parameters.mode == RigidWall::Mode::pressure && phi.size() >= 3)
+    if (wall_parameters.mode == RigidWall::Mode::pressure && phi.size() >= 3 && !plates)
       {
         const auto fit = fit_single_particle_law(phi, P, run.phi_0);
         summary.set("b", fit.b);
@@ -480,6 +559,31 @@ namespace softgrain
         max_penetration = std::max(max_penetration, row.max_penetration);
         max_area_change = std::max(max_area_change, std::abs(row.area_change));
         cuts += row.cuts;
+      }
+    if (plates)
+      {
+        // Hertz (plane strain cylinder): a^2 = 4 P R / (pi E*), E* = E / (1 - nu^2);
+        // approach delta = 2 P (1 - nu^2) / (pi E) (2 ln(4 R / a) - 1)
+        const double E = law.youngs_modulus(), P = run.levels.back().applied_P_over_E * E;
+        const double nu = (3 * law.bulk_modulus() - 2 * law.shear_modulus()) /
+                          (2 * (3 * law.bulk_modulus() + law.shear_modulus()));
+        const double R = 0.5 * diameter, E_star = E / (1 - nu * nu);
+        const double a_exact = std::sqrt(4 * P * R / (M_PI * E_star));
+        const double delta_exact =
+            2 * P * (1 - nu * nu) / (M_PI * E) * (2 * std::log(4 * R / a_exact) - 1);
+        summary.set("hertz_half_width", run.hertz_half_width);
+        summary.set("hertz_half_width_exact", a_exact);
+        summary.set("hertz_half_width_error",
+                    std::abs(run.hertz_half_width - a_exact) / a_exact);
+        summary.set("hertz_a_over_R", run.hertz_half_width / R);
+        summary.set("hertz_contact_nodes", static_cast<long>(run.contact_nodes));
+        summary.set("approach", run.approach);
+        summary.set("approach_formula", delta_exact);
+        summary.set("approach_error", std::abs(run.approach - delta_exact) / delta_exact);
+        if (log)
+          *log << "Hertz: a = " << run.hertz_half_width << " (exact " << a_exact
+               << "), approach = " << run.approach << " (formula " << delta_exact << "), "
+               << run.contact_nodes << " contact nodes" << std::endl;
       }
     summary.set("max_penetration_over_d", max_penetration);
     summary.set("max_area_change", max_area_change);

@@ -106,3 +106,22 @@ TEST(SingleParticle, StiffMaterialsReachHalfOfE)
           << "kappa/mu = " << ratio;
     }
 }
+
+TEST(Hertz, HalfWidthAndApproachBetweenTwoPlates)
+{
+  // prm/hertz_contact.prm: R = 1, E = 1, nu = 0.3, a/R = 0.1 expected; Q2, 3 global and
+  // 4 local refinements at the contacts
+  std::filesystem::current_path(SOFTGRAIN_SOURCE_DIR);
+  dealii::ParameterHandler prm;
+  scenes::declare_parameters(prm);
+  prm.parse_input("prm/hertz_contact.prm", "", false, false);
+  SingleParticleScene scene(prm, nullptr);
+  const auto          result = scene.run_case(2, 3);
+  const double P = 0.0086305, R = 1.0, nu = 0.3, E = 1.0, E_star = E / (1 - nu * nu);
+  const double a     = std::sqrt(4 * P * R / (M_PI * E_star));
+  const double delta = 2 * P * (1 - nu * nu) / (M_PI * E) * (2 * std::log(4 * R / a) - 1);
+  EXPECT_NEAR(a / R, 0.1, 1e-4);
+  EXPECT_NEAR(result.hertz_half_width, a, 0.05 * a);
+  EXPECT_NEAR(result.approach, delta, 0.10 * delta);
+  EXPECT_GE(result.contact_nodes, 20u); // a is resolved by many nodes, not one or two
+}

@@ -20,7 +20,9 @@ namespace softgrain
   /// level and summary.json the fit of P/E = -b ln((phi_max - phi)/(phi_max - phi_0)).
   /// Velocity mode: the walls close to the box of "Target solid fraction" and P/E is
   /// measured there; with "Refinement study/Enabled" this runs for every (k, level)
-  /// and writes convergence.csv (error against the finest case).
+  /// and writes convergence.csv (error against the finest case). Configuration
+  /// "plates": the disk between two plates under a force P per unit length, with the
+  /// contact half-width and approach compared with Hertz in summary.json.
   class SingleParticleScene : public Scene
   {
   public:
@@ -44,7 +46,8 @@ namespace softgrain
       std::size_t              dofs = 0;
       std::vector<LevelResult> levels;
       double                   phi_0 = 0, total_seconds = 0;
-      double                   assembly_seconds = 0, solve_seconds = 0;
+      double                   hertz_half_width = 0, approach = 0; ///< plates only
+      std::size_t              contact_nodes = 0;
     };
 
     static void
@@ -77,6 +80,9 @@ namespace softgrain
     WallParameters                   wall_parameters;
     unsigned int                     refinement = 0;
     double                           diameter = 1, box_ratio = 1, target_phi = 0.9;
+    bool                             plates              = false;
+    unsigned int                     contact_refinements = 0;
+    double                           contact_radius      = 0.2;
     std::vector<double>              levels;
     double                           force_tolerance = 1e-4, position_tolerance = 1e-9;
     unsigned int                     max_steps = 500;
