@@ -16,11 +16,12 @@ function(softgrain_add_test_executable name)
 endfunction()
 
 softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc
-                              unit/test_contact_solver.cc)
+                              unit/test_contact_solver.cc unit/test_assembly_pieces.cc)
 gtest_discover_tests(unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
 softgrain_add_test_executable(verification_tests regression/test_verification.cc
-                              regression/test_single_particle.cc)
+                              regression/test_single_particle.cc
+                              regression/test_isotropic_compression.cc)
 gtest_discover_tests(verification_tests PROPERTIES LABELS "regression" DISCOVERY_TIMEOUT 60)
 
 # command-line behaviour: exit codes, messages, untouched output

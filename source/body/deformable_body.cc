@@ -7,6 +7,7 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
@@ -116,6 +117,7 @@ namespace softgrain
     DynamicSparsityPattern dsp(dofs.n_dofs(), dofs.n_dofs());
     DoFTools::make_sparsity_pattern(dofs, dsp, hanging_nodes, true);
     tangent.reinit(dsp);
+    serial_pattern.copy_from(dsp);
     u.reinit(dofs.n_dofs());
     // J~ = 1 and p = 0: consistent with u = 0
     cell_state.reinit(tria.n_active_cells() * 2 * n_pressure_functions);
@@ -132,6 +134,35 @@ namespace softgrain
                                 TrilinosWrappers::SparseMatrix  *matrix,
                                 Vector<double>                  *rhs,
                                 Vector<double>                  *internal_force) const
+  {
+    return assemble_system(
+        state, load, load_factor, constraints, matrix, rhs, internal_force);
+  }
+
+  template <int dim>
+  AssemblyStatus
+  DeformableBody<dim>::assemble_serial(const Vector<double>            &state,
+                                       const DeadLoad<dim>             &load,
+                                       const double                     load_factor,
+                                       const AffineConstraints<double> &constraints,
+                                       SparseMatrix<double>            *matrix,
+                                       Vector<double>                  *rhs,
+                                       Vector<double> *internal_force) const
+  {
+    return assemble_system(
+        state, load, load_factor, constraints, matrix, rhs, internal_force);
+  }
+
+  template <int dim>
+  template <typename MatrixType>
+  AssemblyStatus
+  DeformableBody<dim>::assemble_system(const Vector<double>            &state,
+                                       const DeadLoad<dim>             &load,
+                                       const double                     load_factor,
+                                       const AffineConstraints<double> &constraints,
+                                       MatrixType                      *matrix,
+                                       Vector<double>                  *rhs,
+                                       Vector<double> *internal_force) const
   {
     const bool three_field = fe_parameters.formulation == Formulation::three_field;
     const bool need_matrix =
@@ -526,6 +557,84 @@ namespace softgrain
   }
 
   template <int dim>
+  Point<dim>
+  DeformableBody<dim>::current_centroid(const Vector<double> &state) const
+  {
+    FEValues<dim>               fe_values(*mapping_q,
+                            fe,
+                            quadrature,
+                            update_values | update_gradients | update_quadrature_points |
+                                update_JxW_values);
+    std::vector<Tensor<2, dim>> grad_u(quadrature.size());
+    std::vector<Tensor<1, dim>> u_q(quadrature.size());
+    double                      volume = 0;
+    Tensor<1, dim>              moment;
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(state, grad_u);
+        fe_values[FEValuesExtractors::Vector(0)].get_function_values(state, u_q);
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            Tensor<2, dim> F = grad_u[q];
+            for (unsigned int d = 0; d < dim; ++d)
+              F[d][d] += 1.0;
+            const double dv = determinant(F) * fe_values.JxW(q);
+            volume += dv;
+            moment += (fe_values.quadrature_point(q) + u_q[q]) * dv;
+          }
+      }
+    return Point<dim>(moment / volume);
+  }
+
+  template <int dim>
+  std::vector<typename DeformableBody<dim>::CellOutline>
+  DeformableBody<dim>::cell_outlines(const Vector<double> &state) const
+  {
+    static_assert(dim == 2, "outlines are drawn in 2D");
+    // 8 points around the unit cell, counter-clockwise, and the quadrature for J
+    const std::vector<Point<dim>> around = {Point<dim>(0, 0),
+                                            Point<dim>(0.5, 0),
+                                            Point<dim>(1, 0),
+                                            Point<dim>(1, 0.5),
+                                            Point<dim>(1, 1),
+                                            Point<dim>(0.5, 1),
+                                            Point<dim>(0, 1),
+                                            Point<dim>(0, 0.5)};
+    FEValues<dim>                 outline_values(*mapping_q,
+                                 fe,
+                                 Quadrature<dim>(around),
+                                 update_values | update_quadrature_points);
+    FEValues<dim>                 fe_values(
+        *mapping_q, fe, quadrature, update_gradients | update_JxW_values);
+    std::vector<Tensor<1, dim>> u_q(around.size());
+    std::vector<Tensor<2, dim>> grad_u(quadrature.size());
+    std::vector<CellOutline>    outlines;
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        CellOutline outline;
+        outline_values.reinit(cell);
+        outline_values[FEValuesExtractors::Vector(0)].get_function_values(state, u_q);
+        for (unsigned int q = 0; q < around.size(); ++q)
+          outline.points.push_back(outline_values.quadrature_point(q) + u_q[q]);
+        fe_values.reinit(cell);
+        fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(state, grad_u);
+        double current = 0, reference = 0;
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            Tensor<2, dim> F = grad_u[q];
+            for (unsigned int d = 0; d < dim; ++d)
+              F[d][d] += 1.0;
+            current += determinant(F) * fe_values.JxW(q);
+            reference += fe_values.JxW(q);
+          }
+        outline.J_minus_1 = current / reference - 1;
+        outlines.push_back(outline);
+      }
+    return outlines;
+  }
+
+  template <int dim>
   double
   DeformableBody<dim>::reference_volume() const
   {
@@ -561,6 +670,23 @@ namespace softgrain
                                             TrilinosWrappers::SparseMatrix &mass) const
   {
     mass.reinit(tangent);
+    assemble_mass(density, mass);
+  }
+
+  template <int dim>
+  void
+  DeformableBody<dim>::assemble_mass_matrix(const double          density,
+                                            SparseMatrix<double> &mass) const
+  {
+    mass.reinit(serial_pattern);
+    assemble_mass(density, mass);
+  }
+
+  template <int dim>
+  template <typename MatrixType>
+  void
+  DeformableBody<dim>::assemble_mass(const double density, MatrixType &mass) const
+  {
     mass = 0;
     FEValues<dim> fe_values(
         *mapping_q, fe, quadrature, update_values | update_JxW_values);

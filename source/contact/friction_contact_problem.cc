@@ -205,7 +205,8 @@ namespace softgrain
   project_on_coulomb_cone(const Eigen::Vector2d &r, const double mu)
   {
     const double n = r(0), t = r(1);
-    if (std::abs(t) <= mu * n)
+    // n >= 0 first: with mu = 0 and t = 0 the test |t| <= mu n also holds for n < 0
+    if (n >= 0 && std::abs(t) <= mu * n)
       return r;
     if (mu * std::abs(t) <= -n || (mu == 0.0 && n <= 0.0))
       return Eigen::Vector2d::Zero();

@@ -1,4 +1,6 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/scene/isotropic_compression_scene.h>
+#include <softgrain/scene/pressure_programme.h>
 #include <softgrain/scene/scene.h>
 #include <softgrain/scene/single_particle_scene.h>
 #include <softgrain/scene/verification_scene.h>
@@ -17,11 +19,13 @@ namespace softgrain
           "Scene",
           "annulus",
           Patterns::Selection(
-              "annulus|cook_membrane|manufactured_solution|single_particle"),
+              "annulus|cook_membrane|manufactured_solution|single_particle|"
+              "isotropic_compression"),
           "What to run: annulus (exact thick-cylinder solution), "
           "cook_membrane (published benchmark), manufactured_solution "
           "(convergence rates), single_particle (one disk compressed in a box by four "
-          "walls).");
+          "walls), isotropic_compression (an assembly of disks compressed by four "
+          "pressure-controlled walls: K(phi) and the paper's models).");
       prm.declare_entry("Output directory",
                         "out",
                         Patterns::DirectoryName(),
@@ -35,12 +39,21 @@ namespace softgrain
                         "with the displacement and J - 1.");
       prm.leave_subsection();
       VerificationScene::declare(prm);
+      // shared by the contact scenes
+      PressureProgramme::declare(prm);
+      EquilibriumCriterion::declare(prm);
+      MoreauJeanIntegrator::Parameters::declare(prm);
+      NlgsSolver::Parameters::declare(prm);
+      WallParameters::declare(prm);
       SingleParticleScene::declare(prm);
+      IsotropicCompressionScene::declare(prm);
     }
 
     std::unique_ptr<Scene>
     create(ParameterHandler &prm)
     {
+      if (prm.get("Scene") == "isotropic_compression")
+        return std::make_unique<IsotropicCompressionScene>(prm, &std::cout);
       if (prm.get("Scene") == "single_particle")
         return std::make_unique<SingleParticleScene>(prm, &std::cout);
       return std::make_unique<VerificationScene>(prm, &std::cout);

@@ -1,9 +1,11 @@
+#include <softgrain/analysis/bulk_modulus_models.h>
 #include <softgrain/analysis/single_particle_fit.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/parameter_helpers.h>
 #include <softgrain/body/body_meshes.h>
 #include <softgrain/io/csv_table.h>
 #include <softgrain/io/json_summary.h>
+#include <softgrain/scene/pressure_programme.h>
 #include <softgrain/scene/single_particle_scene.h>
 
 #include <deal.II/base/data_out_base.h>
@@ -53,41 +55,6 @@ namespace softgrain
                       "Velocity mode: the walls close to the box of this solid fraction "
                       "(disk reference area / box area) [-].");
     prm.leave_subsection();
-    prm.enter_subsection("Pressure programme");
-    prm.declare_entry(
-        "Levels",
-        "",
-        Patterns::Anything(),
-        "Comma-separated P/E levels [-]; empty: the log-spaced range below.");
-    prm.declare_entry(
-        "Minimum P over E", "1e-4", Patterns::Double(1e-12, 10), "First P/E [-].");
-    prm.declare_entry(
-        "Maximum P over E", "0.5", Patterns::Double(1e-12, 10), "Last P/E [-].");
-    prm.declare_entry("Number of levels",
-                      "30",
-                      Patterns::Integer(1, 100000),
-                      "Log-spaced levels from the minimum to the maximum [-].");
-    prm.leave_subsection();
-    prm.enter_subsection("Equilibrium");
-    prm.declare_entry(
-        "Force tolerance",
-        "1e-4",
-        Patterns::Double(1e-14, 1),
-        "A level is in equilibrium when every pressure wall's contact force "
-        "matches P x length to this relative tolerance ... [-]");
-    prm.declare_entry("Position tolerance",
-                      "1e-9",
-                      Patterns::Double(1e-16, 1),
-                      "... and no wall moved more than this fraction of d in the last "
-                      "step [-].");
-    prm.declare_entry("Max steps per level",
-                      "500",
-                      Patterns::Integer(1, 10000000),
-                      "Time steps allowed per level before the run fails [-].");
-    prm.leave_subsection();
-    MoreauJeanIntegrator::Parameters::declare(prm);
-    NlgsSolver::Parameters::declare(prm);
-    WallParameters::declare(prm);
   }
 
   SingleParticleScene::SingleParticleScene(dealii::ParameterHandler &prm,
@@ -120,31 +87,14 @@ namespace softgrain
     contact_refinements = prm.get_integer("Contact refinements");
     contact_radius      = prm.get_double("Contact refinement radius");
     prm.leave_subsection();
-    prm.enter_subsection("Pressure programme");
-    const std::string list = prm.get("Levels");
-    if (!list.empty())
-      levels = parse_double_list(list, "Pressure programme/Levels", 1e-12, 10);
-    else
-      {
-        const double       low  = prm.get_double("Minimum P over E");
-        const double       high = prm.get_double("Maximum P over E");
-        const unsigned int n    = prm.get_integer("Number of levels");
-        if (high < low)
-          throw InputError("Pressure programme/Maximum P over E must not be below the "
-                           "minimum");
-        for (unsigned int i = 0; i < n; ++i)
-          levels.push_back(n == 1 ? low
-                                  : low * std::pow(high / low, double(i) / (n - 1)));
-      }
-    for (std::size_t i = 1; i < levels.size(); ++i)
-      if (levels[i] <= levels[i - 1])
-        throw InputError("Pressure programme/Levels must increase");
-    prm.leave_subsection();
-    prm.enter_subsection("Equilibrium");
-    force_tolerance    = prm.get_double("Force tolerance");
-    position_tolerance = prm.get_double("Position tolerance");
-    max_steps          = prm.get_integer("Max steps per level");
-    prm.leave_subsection();
+    PressureProgramme programme;
+    programme.parse(prm);
+    levels = programme.levels;
+    EquilibriumCriterion equilibrium;
+    equilibrium.parse(prm);
+    force_tolerance    = equilibrium.force_tolerance;
+    position_tolerance = equilibrium.position_tolerance;
+    max_steps          = equilibrium.max_steps;
 
     prm.enter_subsection("Refinement study");
     if (prm.get_bool("Enabled"))
@@ -380,7 +330,7 @@ namespace softgrain
           {
             double f = 0, fx = 0, fxx = 0;
             for (const auto &contact : integrator.contacts())
-              if (contact.wall == w)
+              if (contact.wall == static_cast<int>(w))
                 {
                   const double x = integrator.node_position(contact.node)[0];
                   f += contact.r(0);
@@ -397,24 +347,6 @@ namespace softgrain
     result.total_seconds = timer.wall_time();
     return result;
   }
-
-  namespace
-  {
-    /// K/E = phi dP/dphi by central differences in the level sequence
-    std::vector<double>
-    bulk_modulus(const std::vector<SingleParticleScene::LevelResult> &rows)
-    {
-      std::vector<double> K(rows.size(), 0.0);
-      for (std::size_t i = 0; i < rows.size(); ++i)
-        {
-          const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < rows.size() ? i + 1 : i;
-          if (a != b && rows[b].phi != rows[a].phi)
-            K[i] = rows[i].phi * (rows[b].P_over_E - rows[a].P_over_E) /
-                   (rows[b].phi - rows[a].phi);
-        }
-      return K;
-    }
-  } // namespace
 
   void
   SingleParticleScene::run()
@@ -480,7 +412,13 @@ namespace softgrain
       }
 
     const RunResult     run = run_case(fe_parameters.degree, refinement);
-    const auto          K   = bulk_modulus(run.levels);
+    std::vector<double> level_phi, level_P;
+    for (const auto &row : run.levels)
+      {
+        level_phi.push_back(row.phi);
+        level_P.push_back(row.P_over_E);
+      }
+    const auto          K = bulk_modulus_models::finite_difference(level_phi, level_P);
     CsvTable            table({"level",
                                "applied_P_over_E",
                                "P_over_E",

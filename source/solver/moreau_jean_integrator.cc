@@ -2,7 +2,12 @@
 #include <softgrain/contact/lemke_solver.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
 
+#include <softgrain/contact/broad_phase.h>
+
+#include <deal.II/base/parallel.h>
 #include <deal.II/base/timer.h>
+
+#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -79,34 +84,117 @@ namespace softgrain
       throw InputError("Time integration/Minimum time step must not exceed Time step");
   }
 
-  MoreauJeanIntegrator::MoreauJeanIntegrator(DeformableBody<2>              &body_,
+  /// What the integrator keeps per body: its matrices, its factorised iteration matrix,
+  /// its velocity, and the scratch of the current step.
+  struct MoreauJeanIntegrator::BodyState
+  {
+    explicit BodyState(DeformableBody<2> &body_)
+        : body(&body_)
+        , boundary(body_.boundary_nodes())
+        , velocity(body_.n_dofs())
+        , previous_force(body_.n_dofs())
+    {
+      // counter-clockwise polygon (boundary_nodes() sorts by angle; check the sign)
+      double area = 0;
+      for (std::size_t a = 0; a < boundary.size(); ++a)
+        {
+          const auto &p = boundary[a].reference_position,
+                     &q = boundary[(a + 1) % boundary.size()].reference_position;
+          area += p[0] * q[1] - q[0] * p[1];
+        }
+      if (area < 0)
+        std::reverse(boundary.begin(), boundary.end());
+    }
+
+    Point<2>
+    position(const unsigned int a) const
+    {
+      const auto &node = boundary[a];
+      return node.reference_position + Tensor<1, 2>({body->displacement()(node.dofs[0]),
+                                                     body->displacement()(node.dofs[1])});
+    }
+    Tensor<1, 2>
+    node_velocity(const unsigned int a) const
+    {
+      return Tensor<1, 2>({velocity(boundary[a].dofs[0]), velocity(boundary[a].dofs[1])});
+    }
+
+    DeformableBody<2>                           *body;
+    std::vector<DeformableBody<2>::BoundaryNode> boundary;
+    SparseMatrix<double>                         tangent, mass, iteration_matrix;
+    /// Eigen's sparse LDLT of the iteration matrix: thread-safe (no MPI, no global
+    /// timers, unlike Amesos), and faster than KLU on bodies of a few thousand DoFs
+    Eigen::SparseMatrix<double>                        eigen_matrix;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+    bool                                               analysed = false;
+    Vector<double>                                     velocity, previous_force;
+    // scratch of one step
+    Vector<double>            u0, v0, cells0, v, dv_free;
+    std::vector<int>          slot;          ///< boundary node -> compliance slot
+    std::vector<unsigned int> contact_nodes; ///< slot -> boundary node
+    Eigen::MatrixXd           columns; ///< A^-1 e for both DoFs of each slot (n x 2m)
+    bool                      ok = true;
+    std::string               failure;
+    double                    min_J = 1, max_J = 1, update = 0;
+    double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0;
+  };
+
+  MoreauJeanIntegrator::MoreauJeanIntegrator(std::vector<DeformableBody<2> *> bodies,
+                                             std::vector<RigidWall>          &walls_,
+                                             const Parameters                &parameters,
+                                             const NlgsSolver::Parameters    &contact,
+                                             const LinearSolver::Parameters  &linear,
+                                             const BodyContact::Parameters &body_contact,
+                                             const double                   length)
+      : walls(walls_)
+      , settings(parameters)
+      , nlgs(contact)
+      , contact_settings(contact)
+      , body_contact_settings(body_contact)
+      , length_scale(length)
+      , wall_force(walls_.size(), 0.0)
+  {
+    // every body is factorised with Eigen's sparse LDLT (BodyState), whatever the
+    // "Linear solver" subsection says: that one serves the single-body static scenes
+    (void)linear;
+    for (DeformableBody<2> *body : bodies)
+      {
+        states.push_back(std::make_unique<BodyState>(*body));
+        BodyState &state = *states.back();
+        body->assemble_mass_matrix(settings.density, state.mass);
+        state.tangent.reinit(body->sparsity_pattern());
+        state.iteration_matrix.reinit(body->sparsity_pattern());
+      }
+  }
+
+  MoreauJeanIntegrator::MoreauJeanIntegrator(DeformableBody<2>              &body,
                                              std::vector<RigidWall>         &walls_,
                                              const Parameters               &parameters,
                                              const NlgsSolver::Parameters   &contact,
                                              const LinearSolver::Parameters &linear,
                                              const double                    length)
-      : body(body_)
-      , walls(walls_)
-      , settings(parameters)
-      , nlgs(contact)
-      , contact_settings(contact)
-      , linear_solver(linear)
-      , length_scale(length)
-      , boundary(body_.boundary_nodes())
-      , velocity(body_.n_dofs())
-      , previous_force(body_.n_dofs())
-      , wall_force(walls_.size(), 0.0)
+      : MoreauJeanIntegrator(std::vector<DeformableBody<2> *>{&body},
+                             walls_,
+                             parameters,
+                             contact,
+                             linear,
+                             BodyContact::Parameters(),
+                             length)
   {
-    body.assemble_mass_matrix(settings.density, mass);
-    iteration_matrix.reinit(body.tangent_matrix());
+  }
+
+  MoreauJeanIntegrator::~MoreauJeanIntegrator() = default;
+
+  const std::vector<DeformableBody<2>::BoundaryNode> &
+  MoreauJeanIntegrator::nodes(const unsigned int b) const
+  {
+    return states[b]->boundary;
   }
 
   Point<2>
-  MoreauJeanIntegrator::node_position(const unsigned int a) const
+  MoreauJeanIntegrator::node_position(const unsigned int a, const unsigned int b) const
   {
-    const auto &node = boundary[a];
-    return node.reference_position + Tensor<1, 2>({body.displacement()(node.dofs[0]),
-                                                   body.displacement()(node.dofs[1])});
+    return states[b]->position(a);
   }
 
   double
@@ -115,43 +203,155 @@ namespace softgrain
     return wall_force[w];
   }
 
-  MoreauJeanIntegrator::StepReport
-  MoreauJeanIntegrator::step(const double h)
+  MoreauJeanIntegrator::WarmStartKey
+  MoreauJeanIntegrator::key(const Contact &c)
   {
-    StepReport     report;
-    const double   theta = settings.theta;
-    const unsigned n_w   = walls.size();
+    return {c.body, c.node, c.wall, c.wall < 0 ? c.other * 100000 + c.segment : 0};
+  }
 
-    // --- detection at the start of the step (candidates within the alert distance)
-    struct Candidate
-    {
-      unsigned int node, wall;
-      double       gap0; ///< g + h (1 - theta) dg/dt at the start: the gap offset
-    };
+  std::vector<MoreauJeanIntegrator::Candidate>
+  MoreauJeanIntegrator::detect(const double h) const
+  {
+    const double           theta = settings.theta;
+    const double           alert = settings.alert_distance * length_scale;
     std::vector<Candidate> candidates;
-    std::vector<int>       node_slot(boundary.size(), -1);
-    std::vector<unsigned>  candidate_nodes;
-    for (unsigned int a = 0; a < boundary.size(); ++a)
+    // node-to-wall; a wall that may approach by more than the alert distance during
+    // the step (a light pressure wall, a fast velocity wall) widens its own search
+    std::vector<double> wall_reach(walls.size(), alert);
+    for (unsigned int w = 0; w < walls.size(); ++w)
       {
-        const Point<2>     x = node_position(a);
-        const Tensor<1, 2> v(
-            {velocity(boundary[a].dofs[0]), velocity(boundary[a].dofs[1])});
-        for (unsigned int w = 0; w < n_w; ++w)
+        const RigidWall &wall     = walls[w];
+        double           approach = std::max(wall.velocity, 0.0);
+        // free flight only where the contacts of the last step did not hold the wall
+        if (wall.mode == RigidWall::Mode::pressure &&
+            wall_force[w] < 0.5 * wall.applied_force())
+          approach += h * wall.applied_force() / wall.mass;
+        else if (wall.mode == RigidWall::Mode::velocity)
+          approach = std::max(wall.prescribed_velocity(h), 0.0);
+        wall_reach[w] += h * approach;
+      }
+    for (unsigned int b = 0; b < states.size(); ++b)
+      {
+        const BodyState &s = *states[b];
+        for (unsigned int a = 0; a < s.boundary.size(); ++a)
           {
-            const double g = walls[w].gap(x);
-            if (g < settings.alert_distance * length_scale)
+            const Point<2>     x = s.position(a);
+            const Tensor<1, 2> v = s.node_velocity(a);
+            for (unsigned int w = 0; w < walls.size(); ++w)
               {
-                const double gdot = walls[w].normal * v - walls[w].velocity;
-                candidates.push_back({a, w, g + h * (1 - theta) * gdot});
-                if (node_slot[a] < 0)
+                const double g = walls[w].gap(x);
+                if (g < wall_reach[w])
                   {
-                    node_slot[a] = candidate_nodes.size();
-                    candidate_nodes.push_back(a);
+                    Candidate c;
+                    c.contact.body    = b;
+                    c.contact.node    = a;
+                    c.contact.wall    = w;
+                    c.contact.normal  = walls[w].normal;
+                    const double gdot = walls[w].normal * v - walls[w].velocity;
+                    c.gap0            = g + h * (1 - theta) * gdot;
+                    c.mu              = walls[w].friction;
+                    c.n_terms         = 1;
+                    c.terms[0]        = {b, a, 1.0};
+                    candidates.push_back(c);
                   }
               }
           }
       }
-    const unsigned int nc = candidates.size();
+    if (!body_contact_settings.enabled || states.size() < 2)
+      return candidates;
+
+    // node-to-segment: broad phase on the boxes of the boundary polygons
+    std::vector<std::vector<Point<2>>>  polygons(states.size());
+    std::vector<dealii::BoundingBox<2>> boxes;
+    for (unsigned int b = 0; b < states.size(); ++b)
+      {
+        for (unsigned int a = 0; a < states[b]->boundary.size(); ++a)
+          polygons[b].push_back(states[b]->position(a));
+        boxes.emplace_back(polygons[b]);
+      }
+    auto add_pass = [&](const unsigned int i, const unsigned int j) {
+      // nodes of body i against the polygon of body j
+      auto box = boxes[j];
+      box.extend(alert);
+      for (unsigned int a = 0; a < polygons[i].size(); ++a)
+        {
+          const Point<2> &x = polygons[i][a];
+          if (!box.point_inside(x))
+            continue;
+          const auto p = BodyContact::project_on_polygon(x, polygons[j]);
+          // a node deeper than the alert distance is not a contact we can trust
+          if (p.gap >= alert || p.gap <= -alert)
+            continue;
+          const unsigned int b_end = (p.segment + 1) % polygons[j].size();
+          Candidate          c;
+          c.contact.body           = i;
+          c.contact.node           = a;
+          c.contact.wall           = -1;
+          c.contact.other          = j;
+          c.contact.segment        = p.segment;
+          c.contact.xi             = p.xi;
+          c.contact.normal         = p.normal;
+          c.mu                     = body_contact_settings.friction;
+          c.n_terms                = 3;
+          c.terms[0]               = {i, a, 1.0};
+          c.terms[1]               = {j, p.segment, -(1 - p.xi)};
+          c.terms[2]               = {j, b_end, -p.xi};
+          const Tensor<1, 2> v_rel = states[i]->node_velocity(a) -
+                                     (1 - p.xi) * states[j]->node_velocity(p.segment) -
+                                     p.xi * states[j]->node_velocity(b_end);
+          c.gap0 = p.gap + h * (1 - theta) * (p.normal * v_rel);
+          candidates.push_back(c);
+        }
+    };
+    for (const auto &[i, j] : overlapping_pairs(boxes, alert))
+      {
+        add_pass(i, j);
+        if (body_contact_settings.two_passes)
+          add_pass(j, i);
+      }
+    return candidates;
+  }
+
+  MoreauJeanIntegrator::StepReport
+  MoreauJeanIntegrator::step(const double h)
+  {
+    StepReport         report;
+    const double       theta      = settings.theta;
+    const double       step_scale = theta * h;
+    const unsigned int n_w        = walls.size();
+    const unsigned int n_b        = states.size();
+
+    dealii::Timer      detection_timer;
+    auto               candidates = detect(h);
+    const unsigned int nc         = candidates.size();
+    report.candidates             = nc;
+    // compliance slots: the nodes that appear in some contact's H, per body
+    for (auto &state : states)
+      {
+        BodyState &s = *state;
+        s.slot.assign(s.boundary.size(), -1);
+        s.contact_nodes.clear();
+      }
+    for (const auto &c : candidates)
+      for (unsigned int k = 0; k < c.n_terms; ++k)
+        {
+          BodyState &s = *states[c.terms[k].body];
+          if (s.slot[c.terms[k].node] < 0)
+            {
+              s.slot[c.terms[k].node] = s.contact_nodes.size();
+              s.contact_nodes.push_back(c.terms[k].node);
+            }
+        }
+    // per body: the (contact, term) entries, for the blocks of W
+    std::vector<std::vector<std::pair<unsigned int, unsigned int>>> entries(n_b);
+    for (unsigned int c = 0; c < nc; ++c)
+      for (unsigned int k = 0; k < candidates[c].n_terms; ++k)
+        entries[candidates[c].terms[k].body].emplace_back(c, k);
+    std::vector<std::vector<unsigned int>> on_wall(n_w);
+    for (unsigned int c = 0; c < nc; ++c)
+      if (candidates[c].contact.wall >= 0)
+        on_wall[candidates[c].contact.wall].push_back(c);
+    report.detection_seconds = detection_timer.wall_time();
 
     // wall velocities without contact: pressure walls are driven by P x length
     std::vector<double> wall_free(n_w), wall_compliance(n_w, 0.0);
@@ -169,131 +369,234 @@ namespace softgrain
           wall_free[w] = 0;
       }
 
-    // --- Newton on the end-of-step velocity
-    const Vector<double> u0 = body.displacement(), v0 = velocity;
-    const Vector<double> cells0 = body.cell_fields();
-    Vector<double> v = v0, rhs(v.size()), dv_free(v.size()), dv(v.size()), du(v.size());
-    std::vector<Vector<double>> compliance_columns(2 * candidate_nodes.size(),
-                                                   Vector<double>(v.size()));
-    Eigen::VectorXd             r(2 * nc);
+    for (auto &state : states)
+      {
+        BodyState &s = *state;
+        s.u0         = s.body->displacement();
+        s.v0         = s.velocity;
+        s.cells0     = s.body->cell_fields();
+        s.v          = s.v0;
+        s.dv_free.reinit(s.v.size());
+        s.columns.resize(s.v.size(), 2 * s.contact_nodes.size());
+        s.assembly_seconds = s.factorization_seconds = s.condensation_seconds = 0;
+      }
+    Eigen::VectorXd r(2 * nc);
     for (unsigned int c = 0; c < nc; ++c)
       {
-        const auto it = warm_start.find({candidates[c].node, candidates[c].wall});
+        const auto it = warm_start.find(key(candidates[c].contact));
         r.segment<2>(2 * c) =
             it != warm_start.end() ? it->second : Eigen::Vector2d::Zero();
       }
     std::vector<double> wall_velocity(n_w);
     const auto          restore = [&](const std::string &why) {
-      body.displacement() = u0;
-      body.cell_fields()  = cells0;
-      velocity            = v0;
-      report.converged    = false;
-      report.failure      = why;
+      for (auto &state : states)
+        {
+          state->body->displacement() = state->u0;
+          state->body->cell_fields()  = state->cells0;
+          state->velocity             = state->v0;
+        }
+      report.converged = false;
+      report.failure   = why;
       return report;
     };
+    auto collect_timers = [&]() {
+      for (const auto &state : states)
+        {
+          report.assembly_seconds += state->assembly_seconds;
+          report.factorization_seconds += state->factorization_seconds;
+          report.condensation_seconds += state->condensation_seconds;
+        }
+    };
 
-    const double step_scale = theta * h;
+    // Newton iteration of one body: its free velocity correction and its compliance
+    // columns at the current iterate (independent of the other bodies)
+    auto linearise = [&](BodyState &s) {
+      s.ok = true;
+      dealii::Timer   timer;
+      Vector<double> &u = s.body->displacement();
+      u                 = s.u0;
+      u.add(h * theta, s.v, h * (1 - theta), s.v0);
+      SparseMatrix<double> &K           = s.tangent;
+      const auto           &constraints = s.body->hanging_node_constraints();
+      Vector<double>        rhs(u.size());
+      const AssemblyStatus  status =
+          s.body->assemble_serial(u, DeadLoad<2>(), 0.0, constraints, &K, &rhs, nullptr);
+      if (!status.admissible)
+        {
+          s.ok      = false;
+          s.failure = "J <= 0 in a body";
+          return;
+        }
+      s.min_J = status.min_J;
+      s.max_J = status.max_J;
+      // rhs = -f_int(u+) (three-field: condensed); the step's residual
+      //   R = M (v - v+) + h theta (-f_int+) + h (1 - theta) previous_force - h C v+
+      s.iteration_matrix.copy_from(K);
+      s.iteration_matrix *= h * settings.stiffness_damping + step_scale * step_scale;
+      s.iteration_matrix.add(1.0 + h * settings.mass_damping, s.mass);
+      Vector<double> residual(u.size()), tmp(u.size()), diff(s.v0);
+      diff -= s.v;
+      s.mass.vmult(residual, diff);
+      residual.add(h * theta, rhs, h * (1 - theta), s.previous_force);
+      if (settings.mass_damping > 0)
+        {
+          s.mass.vmult(tmp, s.v);
+          residual.add(-h * settings.mass_damping, tmp);
+        }
+      if (settings.stiffness_damping > 0)
+        {
+          K.vmult(tmp, s.v);
+          residual.add(-h * settings.stiffness_damping, tmp);
+        }
+      constraints.set_zero(residual);
+      s.assembly_seconds += timer.wall_time();
+      timer.restart();
+      // copy into Eigen (same pattern every time: analyse once)
+      {
+        std::vector<Eigen::Triplet<double>> entries;
+        entries.reserve(s.iteration_matrix.n_nonzero_elements());
+        for (unsigned int row = 0; row < s.iteration_matrix.m(); ++row)
+          for (auto e = s.iteration_matrix.begin(row); e != s.iteration_matrix.end(row);
+               ++e)
+            entries.emplace_back(row, e->column(), e->value());
+        s.eigen_matrix.resize(u.size(), u.size());
+        s.eigen_matrix.setFromTriplets(entries.begin(), entries.end());
+      }
+      if (!s.analysed)
+        {
+          s.ldlt.analyzePattern(s.eigen_matrix);
+          s.analysed = true;
+        }
+      s.ldlt.factorize(s.eigen_matrix);
+      if (s.ldlt.info() != Eigen::Success || (s.ldlt.vectorD().array() <= 0).any())
+        {
+          // an indefinite A (see the Time step documentation) makes W indefinite too
+          s.ok      = false;
+          s.failure = "iteration matrix not positive definite";
+          return;
+        }
+      {
+        const Eigen::Map<const Eigen::VectorXd> b(residual.begin(), residual.size());
+        const Eigen::VectorXd                   x = s.ldlt.solve(b);
+        std::copy(x.data(), x.data() + x.size(), s.dv_free.begin());
+        constraints.distribute(s.dv_free);
+      }
+      s.factorization_seconds += timer.wall_time();
+      timer.restart();
+      // condensation onto the contact nodes: A^-1 e for both DoFs of each, in one
+      // multi-right-hand-side solve
+      if (s.contact_nodes.size() > 0)
+        {
+          Eigen::MatrixXd unit =
+              Eigen::MatrixXd::Zero(u.size(), 2 * s.contact_nodes.size());
+          for (unsigned int k = 0; k < s.contact_nodes.size(); ++k)
+            for (unsigned int d = 0; d < 2; ++d)
+              unit(s.boundary[s.contact_nodes[k]].dofs[d], 2 * k + d) = 1.0;
+          s.columns = s.ldlt.solve(unit);
+          if (constraints.n_constraints() > 0)
+            for (long j = 0; j < s.columns.cols(); ++j)
+              {
+                Vector<double> column(u.size());
+                std::copy(s.columns.col(j).data(),
+                          s.columns.col(j).data() + u.size(),
+                          column.begin());
+                constraints.distribute(column);
+                std::copy(column.begin(), column.end(), s.columns.col(j).data());
+              }
+        }
+      s.condensation_seconds += timer.wall_time();
+    };
+
     for (unsigned int it = 1; it <= settings.max_newton; ++it)
       {
         report.newton_iterations = it;
-        // u+ = u + h (theta v+ + (1 - theta) v)
-        Vector<double> &u = body.displacement();
-        u                 = u0;
-        u.add(h * theta, v, h * (1 - theta), v0);
-        TrilinosWrappers::SparseMatrix &K      = body.tangent_matrix();
-        const AssemblyStatus            status = body.assemble(
-            u, DeadLoad<2>(), 0.0, body.hanging_node_constraints(), &K, &rhs, nullptr);
-        if (!status.admissible)
-          return restore("J <= 0 in the body");
-        report.min_J = status.min_J;
-        report.max_J = status.max_J;
-        // rhs = -f_int(u+) (three-field: condensed); the step's residual
-        //   R = M (v - v+) + h theta (-f_int+) + h (1 - theta) previous_force - h C v+
-        iteration_matrix.copy_from(K);
-        iteration_matrix *= h * settings.stiffness_damping + step_scale * step_scale;
-        iteration_matrix.add(1.0 + h * settings.mass_damping, mass);
-        Vector<double> residual(v.size()), tmp(v.size()), diff(v0);
-        diff -= v;
-        mass.vmult(residual, diff);
-        residual.add(h * theta, rhs, h * (1 - theta), previous_force);
-        if (settings.mass_damping > 0)
+        dealii::parallel::apply_to_subranges(
+            0u,
+            n_b,
+            [&](const unsigned int begin, const unsigned int end) {
+              for (unsigned int b = begin; b < end; ++b)
+                linearise(*states[b]);
+            },
+            1);
+        report.min_J = 1e300;
+        report.max_J = -1e300;
+        for (const auto &state : states)
           {
-            mass.vmult(tmp, v);
-            residual.add(-h * settings.mass_damping, tmp);
-          }
-        if (settings.stiffness_damping > 0)
-          {
-            K.vmult(tmp, v);
-            residual.add(-h * settings.stiffness_damping, tmp);
-          }
-        body.hanging_node_constraints().set_zero(residual);
-
-        try
-          {
-            linear_solver.factorize(iteration_matrix);
-            linear_solver.solve(dv_free, residual);
-            body.hanging_node_constraints().distribute(dv_free);
-            // compliance of the candidate nodes: A^-1 e for both DoFs of each node
-            Vector<double> unit(v.size());
-            for (unsigned int s = 0; s < candidate_nodes.size(); ++s)
-              for (unsigned int d = 0; d < 2; ++d)
-                {
-                  unit                                       = 0;
-                  unit(boundary[candidate_nodes[s]].dofs[d]) = 1.0;
-                  linear_solver.solve(compliance_columns[2 * s + d], unit);
-                  body.hanging_node_constraints().distribute(
-                      compliance_columns[2 * s + d]);
-                }
-          }
-        catch (const SolverFailure &failure)
-          {
-            return restore(failure.what());
+            if (!state->ok)
+              {
+                collect_timers();
+                return restore(state->failure);
+              }
+            report.min_J = std::min(report.min_J, state->min_J);
+            report.max_J = std::max(report.max_J, state->max_J);
           }
 
         // --- the contact problem u_c = W r + q in local (normal, tangent) coordinates
-        NlgsSolver::Result contact_result;
-        dealii::Timer      contact_timer;
+        dealii::Timer contact_timer;
         if (nc > 0)
           {
             FrictionContactProblem problem;
             problem.n_contacts = nc;
-            problem.q.resize(2 * nc);
+            problem.q.setZero(2 * nc);
             problem.mu.resize(nc);
-            Eigen::MatrixXd W = Eigen::MatrixXd::Zero(2 * nc, 2 * nc);
+            std::vector<Eigen::Triplet<double>> triplets;
             for (unsigned int c = 0; c < nc; ++c)
               {
-                const auto        &cc   = candidates[c];
-                const RigidWall   &wall = walls[cc.wall];
-                const auto        &dofs = boundary[cc.node].dofs;
-                const Tensor<1, 2> n = wall.normal, t = wall.tangent();
-                const Tensor<1, 2> vf(
-                    {v(dofs[0]) + dv_free(dofs[0]), v(dofs[1]) + dv_free(dofs[1])});
-                problem.q(2 * c)     = n * vf - wall_free[cc.wall] + cc.gap0 / step_scale;
-                problem.q(2 * c + 1) = t * vf;
-                problem.mu(c)        = wall.friction;
-                for (unsigned int e = 0; e < nc; ++e)
+                const Candidate   &cc = candidates[c];
+                const Tensor<1, 2> n  = cc.contact.normal, t({-n[1], n[0]});
+                Tensor<1, 2>       vf;
+                for (unsigned int k = 0; k < cc.n_terms; ++k)
                   {
-                    const auto        &ce   = candidates[e];
-                    const unsigned int slot = node_slot[ce.node];
-                    const Tensor<1, 2> ne   = walls[ce.wall].normal,
-                                       te   = walls[ce.wall].tangent();
-                    // displacement of node c's DoFs per unit force on node e's DoFs
-                    Tensor<2, 2> C;
-                    for (unsigned int i = 0; i < 2; ++i)
-                      for (unsigned int j = 0; j < 2; ++j)
-                        C[i][j] = compliance_columns[2 * slot + j](dofs[i]);
-                    W(2 * c, 2 * e)         = n * (C * ne);
-                    W(2 * c, 2 * e + 1)     = n * (C * te);
-                    W(2 * c + 1, 2 * e)     = t * (C * ne);
-                    W(2 * c + 1, 2 * e + 1) = t * (C * te);
-                    if (ce.wall == cc.wall)
-                      W(2 * c, 2 * e) += wall_compliance[cc.wall];
+                    const BodyState &s    = *states[cc.terms[k].body];
+                    const auto      &dofs = s.boundary[cc.terms[k].node].dofs;
+                    for (unsigned int d = 0; d < 2; ++d)
+                      vf[d] +=
+                          cc.terms[k].coefficient * (s.v(dofs[d]) + s.dv_free(dofs[d]));
+                  }
+                const double wall_part =
+                    cc.contact.wall >= 0 ? wall_free[cc.contact.wall] : 0.0;
+                problem.q(2 * c)     = n * vf - wall_part + cc.gap0 / step_scale;
+                problem.q(2 * c + 1) = t * vf;
+                problem.mu(c)        = cc.mu;
+              }
+            // body blocks: sum over terms on the same body of c_k c_l F_a^T C F_b
+            for (unsigned int b = 0; b < n_b; ++b)
+              {
+                const BodyState &s = *states[b];
+                for (const auto &[ca, ka] : entries[b])
+                  {
+                    const Candidate   &A   = candidates[ca];
+                    const Tensor<1, 2> na  = A.contact.normal, ta({-na[1], na[0]});
+                    const auto        &dof = s.boundary[A.terms[ka].node].dofs;
+                    for (const auto &[cb, kb] : entries[b])
+                      {
+                        const Candidate   &B    = candidates[cb];
+                        const Tensor<1, 2> nb   = B.contact.normal, tb({-nb[1], nb[0]});
+                        const unsigned int slot = s.slot[B.terms[kb].node];
+                        Tensor<2, 2>       C;
+                        for (unsigned int i = 0; i < 2; ++i)
+                          for (unsigned int j = 0; j < 2; ++j)
+                            C[i][j] = s.columns(dof[i], 2 * slot + j);
+                        C *= A.terms[ka].coefficient * B.terms[kb].coefficient;
+                        triplets.emplace_back(2 * ca, 2 * cb, na * (C * nb));
+                        triplets.emplace_back(2 * ca, 2 * cb + 1, na * (C * tb));
+                        triplets.emplace_back(2 * ca + 1, 2 * cb, ta * (C * nb));
+                        triplets.emplace_back(2 * ca + 1, 2 * cb + 1, ta * (C * tb));
+                      }
                   }
               }
-            problem.W = W.sparseView();
-            Eigen::VectorXd u_local;
-            const auto     &contact = contact_settings;
-            bool            solved  = false;
+            for (unsigned int w = 0; w < n_w; ++w)
+              if (wall_compliance[w] > 0)
+                for (const unsigned int ca : on_wall[w])
+                  for (const unsigned int cb : on_wall[w])
+                    triplets.emplace_back(2 * ca, 2 * cb, wall_compliance[w]);
+            problem.W.resize(2 * nc, 2 * nc);
+            problem.W.setFromTriplets(triplets.begin(), triplets.end());
+
+            Eigen::VectorXd    u_local;
+            NlgsSolver::Result contact_result;
+            const auto        &contact = contact_settings;
+            bool               solved  = false;
             if (contact.method == "lemke" ||
                 (contact.method == "auto" && nc <= contact.lemke_max_contacts))
               {
@@ -308,7 +611,7 @@ namespace softgrain
                         solved                   = true;
                       }
                     else if (contact_result.error <
-                             natural_map_error(problem, r, W * r + problem.q))
+                             natural_map_error(problem, r, problem.W * r + problem.q))
                       r = r_lemke; // a better warm start for the NLGS
                   }
               }
@@ -319,60 +622,90 @@ namespace softgrain
             ++report.contact_solves;
             report.nlgs_error = contact_result.error;
             if (!contact_result.converged)
-              return restore("NLGS did not converge (error " +
-                             std::to_string(contact_result.error) + ")");
+              {
+                collect_timers();
+                return restore("contact solver did not converge (error " +
+                               std::to_string(contact_result.error) + ")");
+              }
           }
 
         // --- update: dv = dv_free + A^-1 H r; walls: s' = free - r_n / m
-        dv = dv_free;
+        std::vector<std::vector<std::pair<unsigned int, Tensor<1, 2>>>> forces(n_b);
         for (unsigned int w = 0; w < n_w; ++w)
           wall_velocity[w] = wall_free[w];
         for (unsigned int c = 0; c < nc; ++c)
           {
-            const auto        &cc = candidates[c];
-            const Tensor<1, 2> f  = r(2 * c) * walls[cc.wall].normal +
-                                   r(2 * c + 1) * walls[cc.wall].tangent();
-            const unsigned int slot = node_slot[cc.node];
-            dv.add(f[0],
-                   compliance_columns[2 * slot],
-                   f[1],
-                   compliance_columns[2 * slot + 1]);
-            wall_velocity[cc.wall] -= wall_compliance[cc.wall] * r(2 * c);
+            const Candidate   &cc = candidates[c];
+            const Tensor<1, 2> n  = cc.contact.normal, t({-n[1], n[0]});
+            const Tensor<1, 2> f  = r(2 * c) * n + r(2 * c + 1) * t;
+            for (unsigned int k = 0; k < cc.n_terms; ++k)
+              forces[cc.terms[k].body].emplace_back(cc.terms[k].node,
+                                                    cc.terms[k].coefficient * f);
+            if (cc.contact.wall >= 0)
+              wall_velocity[cc.contact.wall] -=
+                  wall_compliance[cc.contact.wall] * r(2 * c);
           }
-        // three-field cell fields follow the displacement update h theta dv
-        du = dv;
-        du *= step_scale;
-        body.cell_fields().add(1.0, body.cell_field_increment(du));
-        v += dv;
-
-        const double update = du.linfty_norm() / length_scale;
+        dealii::parallel::apply_to_subranges(
+            0u,
+            n_b,
+            [&](const unsigned int begin, const unsigned int end) {
+              for (unsigned int b = begin; b < end; ++b)
+                {
+                  BodyState     &s  = *states[b];
+                  Vector<double> dv = s.dv_free;
+                  for (const auto &[node, f] : forces[b])
+                    {
+                      const unsigned int slot = s.slot[node];
+                      for (unsigned int i = 0; i < dv.size(); ++i)
+                        dv(i) += f[0] * s.columns(i, 2 * slot) +
+                                 f[1] * s.columns(i, 2 * slot + 1);
+                    }
+                  // three-field cell fields follow the displacement update h theta dv
+                  dv *= step_scale;
+                  s.body->cell_fields().add(1.0, s.body->cell_field_increment(dv));
+                  s.v.add(1.0 / step_scale, dv);
+                  s.update = dv.linfty_norm() / length_scale;
+                }
+            },
+            1);
+        double update = 0;
+        for (const auto &state : states)
+          update = std::max(update, state->update);
         if (update <= settings.newton_tolerance || (it > 1 && update <= 1e-14))
           {
             report.converged = true;
             break;
           }
       }
+    collect_timers();
     if (!report.converged)
       return restore("Newton did not converge in " + std::to_string(settings.max_newton) +
                      " iterations");
 
     // --- accept: u+, v+, walls, contact impulses
-    Vector<double> &u = body.displacement();
-    u                 = u0;
-    u.add(h * theta, v, h * (1 - theta), v0);
-    {
-      // f_int at the new state for theta < 1 (the cell fields are converged)
-      Vector<double> rhs_new(v.size());
-      body.assemble(u,
-                    DeadLoad<2>(),
-                    0.0,
-                    body.hanging_node_constraints(),
-                    nullptr,
-                    &rhs_new,
-                    nullptr);
-      previous_force = rhs_new;
-    }
-    velocity = v;
+    dealii::parallel::apply_to_subranges(
+        0u,
+        n_b,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int b = begin; b < end; ++b)
+            {
+              BodyState      &s = *states[b];
+              Vector<double> &u = s.body->displacement();
+              u                 = s.u0;
+              u.add(h * theta, s.v, h * (1 - theta), s.v0);
+              s.velocity = s.v;
+              // f_int at the new state, needed by the next step only for theta < 1
+              if (theta < 1)
+                s.body->assemble_serial(u,
+                                        DeadLoad<2>(),
+                                        0.0,
+                                        s.body->hanging_node_constraints(),
+                                        nullptr,
+                                        &s.previous_force,
+                                        nullptr);
+            }
+        },
+        1);
     for (unsigned int w = 0; w < n_w; ++w)
       {
         walls[w].position +=
@@ -384,25 +717,44 @@ namespace softgrain
     warm_start.clear();
     for (unsigned int c = 0; c < nc; ++c)
       {
-        const auto &cc                 = candidates[c];
-        warm_start[{cc.node, cc.wall}] = r.segment<2>(2 * c);
-        wall_force[cc.wall] += r(2 * c) / h;
-        if (r(2 * c) > 0)
+        Contact &contact         = candidates[c].contact;
+        contact.r                = r.segment<2>(2 * c);
+        warm_start[key(contact)] = contact.r;
+        // the gap at the end of the step with the geometry of the detection
+        const Candidate &cc = candidates[c];
+        if (contact.wall >= 0)
+          {
+            contact.gap =
+                walls[contact.wall].gap(states[contact.body]->position(contact.node));
+            wall_force[contact.wall] += contact.r(0) / h;
+          }
+        else
+          {
+            Tensor<1, 2> x;
+            for (unsigned int k = 0; k < cc.n_terms; ++k)
+              x += cc.terms[k].coefficient *
+                   states[cc.terms[k].body]->position(cc.terms[k].node);
+            // x = node - segment point; the normal's origin is the segment
+            contact.gap = contact.normal * x;
+          }
+        report.max_penetration = std::max(report.max_penetration, -contact.gap);
+        if (contact.r(0) > 0)
           {
             ++report.active_contacts;
-            active.push_back({cc.node,
-                              cc.wall,
-                              r.segment<2>(2 * c),
-                              walls[cc.wall].gap(node_position(cc.node))});
+            active.push_back(contact);
           }
       }
-    for (unsigned int a = 0; a < boundary.size(); ++a)
-      for (unsigned int w = 0; w < n_w; ++w)
-        report.max_penetration =
-            std::max(report.max_penetration, -walls[w].gap(node_position(a)));
-    Vector<double> Mv(v.size());
-    mass.vmult(Mv, velocity);
-    report.kinetic_energy = 0.5 * (velocity * Mv);
+    for (unsigned int b = 0; b < n_b; ++b)
+      {
+        const BodyState &s = *states[b];
+        for (unsigned int a = 0; a < s.boundary.size(); ++a)
+          for (unsigned int w = 0; w < n_w; ++w)
+            report.max_penetration =
+                std::max(report.max_penetration, -walls[w].gap(s.position(a)));
+        Vector<double> Mv(s.velocity.size());
+        s.mass.vmult(Mv, s.velocity);
+        report.kinetic_energy += 0.5 * (s.velocity * Mv);
+      }
     return report;
   }
 } // namespace softgrain

@@ -78,6 +78,21 @@ expect_input_error missing_include "missing.prm" \
 'include missing.prm
 set Output directory = out'
 
+expect_input_error impossible_packing "Initial solid fraction" \
+'set Scene = isotropic_compression
+set Output directory = out
+subsection Sample
+  set Number of particles = 64
+  set Initial solid fraction = 0.85
+end'
+
+expect_input_error assembly_needs_pressure_walls "Walls/Mode" \
+'set Scene = isotropic_compression
+set Output directory = out
+subsection Walls
+  set Mode = velocity
+end'
+
 # unreadable file
 "$softgrain" does_not_exist.prm > /dev/null 2> stderr.txt
 status=$?

@@ -226,3 +226,38 @@ TEST(Nlgs, GranularFlow2020ContactsReaches1e6)
   // (the comparison with an independent pivoting solve, Siconos' Lemke, is in
   // tests/cli/test_fc2d_against_siconos.py)
 }
+
+// The projection onto the Coulomb cone is the closest point of the cone (checked
+// against a brute-force search over the cone's two edges and its interior), including
+// the frictionless cone (a half-line) and points on the normal axis.
+TEST(ContactSolver, ProjectionOntoCoulombConeIsTheClosestPoint)
+{
+  std::mt19937                           generator(7);
+  std::uniform_real_distribution<double> value(-1, 1);
+  for (const double mu : {0.0, 0.3, 1.0})
+    for (int trial = 0; trial < 400; ++trial)
+      {
+        Eigen::Vector2d x(value(generator), trial % 4 == 0 ? 0.0 : value(generator));
+        const Eigen::Vector2d p = project_on_coulomb_cone(x, mu);
+        EXPECT_GE(p(0), 0);
+        EXPECT_LE(std::abs(p(1)), mu * p(0) + 1e-15);
+        // closest point on each edge r = s (1, +-mu), s >= 0, or the apex
+        double best = x.norm();
+        for (const double sign : {-1.0, 1.0})
+          {
+            const Eigen::Vector2d e = Eigen::Vector2d(1, sign * mu).normalized();
+            best = std::min(best, (x - std::max(x.dot(e), 0.0) * e).norm());
+          }
+        if (x(0) >= 0 && std::abs(x(1)) <= mu * x(0))
+          best = 0;
+        EXPECT_NEAR((x - p).norm(), best, 1e-14)
+            << "x = " << x.transpose() << " mu " << mu;
+      }
+  // an open frictionless contact at rest tangentially: r = 0, u = (u_n > 0, 0) is exact
+  FrictionContactProblem open;
+  open.n_contacts = 1;
+  open.W          = Eigen::MatrixXd::Identity(2, 2).sparseView();
+  open.q          = Eigen::Vector2d(0.02, 0);
+  open.mu         = Eigen::VectorXd::Zero(1);
+  EXPECT_EQ(natural_map_error(open, Eigen::Vector2d::Zero(), open.q), 0.0);
+}

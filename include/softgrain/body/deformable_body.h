@@ -10,6 +10,8 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -185,6 +187,24 @@ namespace softgrain
              Vector<double>                  *rhs,
              Vector<double>                  *internal_force) const;
 
+    /// The same into a serial deal.II matrix with sparsity_pattern(): no MPI, no
+    /// Trilinos, so bodies can be assembled concurrently on several threads.
+    AssemblyStatus
+    assemble_serial(const Vector<double>            &state,
+                    const DeadLoad<dim>             &load,
+                    double                           load_factor,
+                    const AffineConstraints<double> &constraints,
+                    SparseMatrix<double>            *matrix,
+                    Vector<double>                  *rhs,
+                    Vector<double>                  *internal_force) const;
+
+    /// The sparsity of the displacement system as a serial pattern.
+    const SparsityPattern &
+    sparsity_pattern() const
+    {
+      return serial_pattern;
+    }
+
     /// Three-field: per active cell, the coefficients of J~ - 1 and then of p in the
     /// cell's orthonormal P_{k-1} basis (empty for the displacement formulation).
     /// Part of the state: save and restore it together with displacement().
@@ -209,6 +229,8 @@ namespace softgrain
     /// sparsity of tangent_matrix() so that the two can be added.
     void
     assemble_mass_matrix(double density, TrilinosWrappers::SparseMatrix &mass) const;
+    void
+    assemble_mass_matrix(double density, SparseMatrix<double> &mass) const;
 
     /// A support point of the boundary: its reference position and its two DoFs.
     struct BoundaryNode
@@ -230,6 +252,21 @@ namespace softgrain
     double
     current_volume(const Vector<double> &state) const;
 
+    /// Current centroid: int x det F dX / int det F dX.
+    Point<dim>
+    current_centroid(const Vector<double> &state) const;
+
+    /// Per active cell, its deformed outline (the images of 2 points per edge, corners
+    /// first, counter-clockwise) and its volumetric strain (current / reference area -
+    /// 1): what a plot of the deformed body coloured by J - 1 needs.
+    struct CellOutline
+    {
+      std::vector<Point<dim>> points;
+      double                  J_minus_1 = 0;
+    };
+    std::vector<CellOutline>
+    cell_outlines(const Vector<double> &state) const;
+
     /// Reference area/volume.
     double
     reference_volume() const;
@@ -247,6 +284,19 @@ namespace softgrain
   private:
     struct CellWorkspace;
 
+    template <typename MatrixType>
+    AssemblyStatus
+    assemble_system(const Vector<double>            &state,
+                    const DeadLoad<dim>             &load,
+                    double                           load_factor,
+                    const AffineConstraints<double> &constraints,
+                    MatrixType                      *matrix,
+                    Vector<double>                  *rhs,
+                    Vector<double>                  *internal_force) const;
+    template <typename MatrixType>
+    void
+    assemble_mass(double density, MatrixType &mass) const;
+
     FiniteElementParameters        fe_parameters;
     NeoHookeanPlaneStrain          law;
     Triangulation<dim>             tria;
@@ -258,6 +308,7 @@ namespace softgrain
     DoFHandler<dim>                dofs;
     AffineConstraints<double>      hanging_nodes;
     TrilinosWrappers::SparseMatrix tangent;
+    SparsityPattern                serial_pattern;
     Vector<double>                 u;
     Vector<double>                 cell_state;
     /// per cell, from the last assemble(): G (n_u x n_p), H (n_p x n_p),

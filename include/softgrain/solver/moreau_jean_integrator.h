@@ -1,6 +1,7 @@
 #pragma once
 
 #include <softgrain/body/deformable_body.h>
+#include <softgrain/contact/body_contact.h>
 #include <softgrain/contact/nlgs_solver.h>
 #include <softgrain/contact/rigid_wall.h>
 #include <softgrain/solver/linear_solver.h>
@@ -8,23 +9,29 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <map>
+#include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace softgrain
 {
-  /// Non-smooth contact dynamics of one deformable body among rigid walls (Moreau-Jean).
-  /// Per time step h, the theta-scheme
+  /// Non-smooth contact dynamics of deformable bodies among rigid walls (Moreau-Jean).
+  /// Per time step h and body, the theta-scheme
   ///   M (v+ - v) = h [theta f(u+) + (1 - theta) f(u)] - h C v+ + H r,
   ///   u+ = u + h [theta v+ + (1 - theta) v]
-  /// is solved by Newton on v+ with iteration matrix A = M + h C + (theta h)^2 K_t
-  /// (C = alpha M + beta K_t, Rayleigh). Inside every Newton iteration the contact
-  /// problem u_c = W r + q_c is built from the factorised A (W = H^T A^-1 H, plus the
-  /// compliance of pressure-controlled walls) and solved by the NLGS with warm start:
-  /// Signorini on the gap predicted at the end of the step (g+ >= 0, r_n >= 0,
-  /// g+ r_n = 0; exact for node-to-plane gaps), Coulomb on the tangential velocity.
-  /// Contacts are node-to-wall between the body's boundary support points and the walls,
-  /// detected with an alert distance at the start of each step.
+  /// is solved by one Newton loop over all bodies on v+, with iteration matrix
+  /// A = M + h C + (theta h)^2 K_t per body (C = alpha M + beta K_t, Rayleigh). Inside
+  /// every Newton iteration the contact problem u_c = W r + q_c is built from each
+  /// body's factorised A condensed onto its contact nodes (W = sum_b H_b^T A_b^-1 H_b,
+  /// plus the compliance of pressure-controlled walls) and solved with warm start by
+  /// Lemke (small sets) or the NLGS: Signorini on the gap predicted at the end of the
+  /// step (g+ >= 0, r_n >= 0, g+ r_n = 0), Coulomb on the tangential velocity.
+  /// Contacts are detected at the start of each step with an alert distance:
+  /// node-to-wall, and node-to-segment between bodies (BodyContact). The per-body work
+  /// (assembly, factorisation, condensation, update) runs in parallel over bodies;
+  /// everything that sums over bodies is done in body order, so results do not depend on
+  /// the number of threads.
   class MoreauJeanIntegrator
   {
   public:
@@ -48,11 +55,16 @@ namespace softgrain
       parse(dealii::ParameterHandler &prm);
     };
 
-    /// One contact between boundary node @p node of the body and wall @p wall.
+    /// One contact: boundary node @p node of body @p body against wall @p wall, or
+    /// (wall < 0) against the segment (segment, segment + 1) of body @p other at the
+    /// parameter @p xi along it. @p normal points from the antagonist to the node.
     struct Contact
     {
-      unsigned int    node = 0;
-      unsigned int    wall = 0;
+      unsigned int    body = 0, node = 0;
+      int             wall  = -1;
+      unsigned int    other = 0, segment = 0;
+      double          xi = 0;
+      Tensor<1, 2>    normal;
       Eigen::Vector2d r = Eigen::Vector2d::Zero(); ///< impulse (normal, tangent) [N s/m]
       double          gap = 0;                     ///< at the end of the step [m]
     };
@@ -64,21 +76,34 @@ namespace softgrain
       unsigned int newton_iterations = 0;
       unsigned int nlgs_iterations   = 0;
       double       nlgs_error        = 0;
+      unsigned int candidates        = 0;
       unsigned int active_contacts   = 0;
-      double       max_penetration   = 0; ///< max(-gap) over boundary nodes [m]
+      double       max_penetration   = 0; ///< max(-gap) over the contacts [m]
       double       min_J             = 1;
       double       max_J             = 1;
       double       kinetic_energy    = 0;
-      double       contact_seconds   = 0; ///< building W and solving the contact problem
       unsigned int contact_solves    = 0;
+      /// wall time of the phases of the step [s]; the per-body phases are summed over
+      /// bodies (they run in parallel, so the sum may exceed the step's wall time)
+      double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
+             detection_seconds = 0, contact_seconds = 0;
     };
 
+    MoreauJeanIntegrator(std::vector<DeformableBody<2> *> bodies,
+                         std::vector<RigidWall>          &walls,
+                         const Parameters                &parameters,
+                         const NlgsSolver::Parameters    &contact_parameters,
+                         const LinearSolver::Parameters  &linear_parameters,
+                         const BodyContact::Parameters   &body_contact_parameters,
+                         double                           length_scale);
+    /// One body among walls (no body-body detection is built).
     MoreauJeanIntegrator(DeformableBody<2>              &body,
                          std::vector<RigidWall>         &walls,
                          const Parameters               &parameters,
                          const NlgsSolver::Parameters   &contact_parameters,
                          const LinearSolver::Parameters &linear_parameters,
                          double                          length_scale);
+    ~MoreauJeanIntegrator();
 
     /// One step of length @p h. On failure (J <= 0, Newton or NLGS not converging) the
     /// state is left as it was and the report says why; the caller cuts h.
@@ -89,19 +114,22 @@ namespace softgrain
     double
     wall_contact_force(unsigned int w) const;
 
+    /// The contacts of the last step that carry an impulse.
     const std::vector<Contact> &
     contacts() const
     {
       return active;
     }
-    const std::vector<DeformableBody<2>::BoundaryNode> &
-    nodes() const
+    unsigned int
+    n_bodies() const
     {
-      return boundary;
+      return states.size();
     }
-    /// Current position of boundary node @p a.
+    const std::vector<DeformableBody<2>::BoundaryNode> &
+    nodes(unsigned int body = 0) const;
+    /// Current position of boundary node @p a of body @p b.
     Point<2>
-    node_position(unsigned int a) const;
+    node_position(unsigned int a, unsigned int b = 0) const;
 
     const Parameters &
     parameters() const
@@ -110,19 +138,37 @@ namespace softgrain
     }
 
   private:
-    DeformableBody<2>                           &body;
-    std::vector<RigidWall>                      &walls;
-    Parameters                                   settings;
-    NlgsSolver                                   nlgs;
-    NlgsSolver::Parameters                       contact_settings;
-    LinearSolver                                 linear_solver;
-    double                                       length_scale;
-    std::vector<DeformableBody<2>::BoundaryNode> boundary;
-    TrilinosWrappers::SparseMatrix               mass, iteration_matrix;
-    Vector<double>                               velocity, previous_force;
-    std::vector<Contact>                         active;
-    std::vector<double>                          wall_force;
-    /// warm start: impulse of the last step per (node, wall)
-    std::map<std::pair<unsigned int, unsigned int>, Eigen::Vector2d> warm_start;
+    struct BodyState;
+    /// one term of a contact's H: velocity of node (body, node) times coefficient
+    struct Term
+    {
+      unsigned int body, node;
+      double       coefficient;
+    };
+    struct Candidate
+    {
+      Contact  contact;
+      double   gap0; ///< g + h (1 - theta) dg/dt at the start: the gap offset
+      double   mu;
+      unsigned n_terms;
+      Term     terms[3];
+    };
+    using WarmStartKey = std::tuple<unsigned int, unsigned int, int, unsigned int>;
+
+    std::vector<Candidate>
+    detect(double h) const;
+    static WarmStartKey
+    key(const Contact &c);
+
+    std::vector<std::unique_ptr<BodyState>> states;
+    std::vector<RigidWall>                 &walls;
+    Parameters                              settings;
+    NlgsSolver                              nlgs;
+    NlgsSolver::Parameters                  contact_settings;
+    BodyContact::Parameters                 body_contact_settings;
+    double                                  length_scale;
+    std::vector<Contact>                    active;
+    std::vector<double>                     wall_force;
+    std::map<WarmStartKey, Eigen::Vector2d> warm_start;
   };
 } // namespace softgrain

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+
+#include <vector>
+
+namespace softgrain
+{
+  using dealii::Point;
+  using dealii::Tensor;
+
+  /// Contact between deformable bodies: node-to-segment, the boundary support points of
+  /// one body against the boundary polygon (support points in counter-clockwise order)
+  /// of the other; with two passes each body of a pair is candidate and antagonist once.
+  namespace BodyContact
+  {
+    /// subsection "Body contact"
+    struct Parameters
+    {
+      bool   enabled    = false;
+      double friction   = 0;
+      bool   two_passes = true;
+
+      static void
+      declare(dealii::ParameterHandler &prm);
+      void
+      parse(dealii::ParameterHandler &prm);
+    };
+
+    /// The closest point of a closed counter-clockwise polygon to a point x.
+    struct Projection
+    {
+      unsigned int segment = 0; ///< from vertex segment to vertex segment + 1 (mod n)
+      double       xi      = 0; ///< in [0, 1] along the segment
+      Tensor<1, 2> normal;      ///< outward unit normal of the segment
+      double       gap = 0;     ///< normal . (x - segment start), negative inside
+    };
+
+    Projection
+    project_on_polygon(const Point<2> &x, const std::vector<Point<2>> &polygon);
+  } // namespace BodyContact
+} // namespace softgrain

@@ -1,0 +1,163 @@
+// The pieces of the assembly scene, each against an independent answer: the broad
+// phase against all pairs, the node-to-segment projection against geometry done by
+// hand, the geometric deposit (no overlap, inside the box, reproducible), the granular
+// stress of a configuration whose stress is known, and the model fits on data made
+// from known parameters.
+#include <softgrain/analysis/bulk_modulus_models.h>
+#include <softgrain/analysis/granular_stress.h>
+#include <softgrain/contact/body_contact.h>
+#include <softgrain/contact/broad_phase.h>
+#include <softgrain/scene/disk_packing.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace softgrain;
+
+TEST(BroadPhase, FindsExactlyTheOverlappingPairs)
+{
+  std::mt19937                           generator(3);
+  std::uniform_real_distribution<double> x(0, 20), size(0.5, 1.5);
+  std::vector<dealii::BoundingBox<2>>    boxes;
+  for (int i = 0; i < 400; ++i)
+    {
+      const dealii::Point<2> lo(x(generator), x(generator));
+      const dealii::Point<2> hi(lo[0] + size(generator), lo[1] + size(generator));
+      boxes.emplace_back(std::make_pair(lo, hi));
+    }
+  const double                                       margin = 0.05;
+  std::vector<std::pair<unsigned int, unsigned int>> brute;
+  for (unsigned int a = 0; a < boxes.size(); ++a)
+    for (unsigned int b = a + 1; b < boxes.size(); ++b)
+      {
+        const auto &[la, ha] = boxes[a].get_boundary_points();
+        const auto &[lb, hb] = boxes[b].get_boundary_points();
+        bool overlap         = true;
+        for (unsigned int d = 0; d < 2; ++d)
+          overlap = overlap && la[d] - margin <= hb[d] + margin &&
+                    lb[d] - margin <= ha[d] + margin;
+        if (overlap)
+          brute.emplace_back(a, b);
+      }
+  EXPECT_GT(brute.size(), 50u);
+  EXPECT_EQ(overlapping_pairs(boxes, margin), brute);
+}
+
+TEST(BodyContact, ProjectionOnPolygon)
+{
+  // unit square, counter-clockwise: outward normals -y, +x, +y, -x
+  const std::vector<Point<2>> square = {
+      Point<2>(0, 0), Point<2>(1, 0), Point<2>(1, 1), Point<2>(0, 1)};
+  auto p = BodyContact::project_on_polygon(Point<2>(0.25, -0.1), square);
+  EXPECT_EQ(p.segment, 0u);
+  EXPECT_NEAR(p.xi, 0.25, 1e-15);
+  EXPECT_NEAR(p.gap, 0.1, 1e-15);
+  EXPECT_NEAR(p.normal[1], -1, 1e-15);
+  p = BodyContact::project_on_polygon(Point<2>(0.95, 0.4), square); // inside: negative
+  EXPECT_EQ(p.segment, 1u);
+  EXPECT_NEAR(p.xi, 0.4, 1e-15);
+  EXPECT_NEAR(p.gap, -0.05, 1e-15);
+  EXPECT_NEAR(p.normal[0], 1, 1e-15);
+}
+
+TEST(DiskPacking, DepositIsReproducibleInsideTheBoxAndWithoutOverlap)
+{
+  const auto d    = random_diameters(300, 1.5, 11);
+  double     mean = 0, lo = 1e9, hi = 0;
+  for (const double x : d)
+    {
+      mean += x / d.size();
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  EXPECT_NEAR(mean, 1.0, 1e-12);
+  EXPECT_LE(hi / lo, 1.5 + 1e-12);
+  EXPECT_GT(hi / lo, 1.4); // the range is used
+  EXPECT_EQ(d, random_diameters(300, 1.5, 11));
+  EXPECT_NE(d, random_diameters(300, 1.5, 12));
+
+  const double width = 15;
+  const auto   disks = deposit_disks(d, width);
+  ASSERT_EQ(disks.size(), d.size());
+  double top = 0, area = 0;
+  for (std::size_t i = 0; i < disks.size(); ++i)
+    {
+      const double r = 0.5 * disks[i].diameter;
+      EXPECT_GE(disks[i].centre[0], r - 1e-8);
+      EXPECT_LE(disks[i].centre[0], width - r + 1e-8);
+      EXPECT_GE(disks[i].centre[1], r - 1e-8);
+      top = std::max(top, disks[i].centre[1] + r);
+      area += M_PI * r * r;
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_GE(disks[i].centre.distance(disks[j].centre),
+                  r + 0.5 * disks[j].diameter - 1e-8);
+    }
+  // a geometric deposit is dense: well above random loose packing of the box as a whole
+  EXPECT_GT(area / (width * top), 0.72);
+}
+
+TEST(GranularStress, EqualsTheWallPressureOfAStaticColumn)
+{
+  // two disks of radius 1/2 stacked between a floor and a ceiling, pressed by a force F,
+  // in a box 1 wide and 2 high: sigma_yy V = F (l = 1) + F/2 + F/2 (walls) = 2 F
+  const double              F         = 0.3;
+  std::vector<Point<2>>     centroids = {Point<2>(0.5, 0.5), Point<2>(0.5, 1.5)};
+  std::vector<ContactForce> contacts(3);
+  contacts[0].body  = 0;
+  contacts[0].other = -3; // bottom wall
+  contacts[0].force = Tensor<1, 2>({0, F});
+  contacts[0].point = Point<2>(0.5, 0);
+  contacts[1].body  = 1;
+  contacts[1].other = 0; // pushed up by disk 0
+  contacts[1].force = Tensor<1, 2>({0, F});
+  contacts[2].body  = 1;
+  contacts[2].other = -4; // top wall
+  contacts[2].force = Tensor<1, 2>({0, -F});
+  contacts[2].point = Point<2>(0.5, 2);
+  const auto s      = granular_state(contacts, centroids, {0.5, 0.5}, 2.0, 1.0, 2);
+  EXPECT_NEAR(s.sigma[1][1], 2 * F / 2.0, 1e-15);
+  EXPECT_NEAR(s.sigma[0][0], 0, 1e-15);
+  EXPECT_NEAR(s.pressure, F / 2.0, 1e-15);
+  EXPECT_EQ(s.pairs, 1u);
+  EXPECT_NEAR(s.Z, 1.0, 1e-15);
+  EXPECT_NEAR(s.sigma_l, F, 1e-15);
+  EXPECT_NEAR(s.eps_l, 0, 1e-15);
+  EXPECT_EQ(s.rattlers, 0u);
+}
+
+TEST(BulkModulusModels, FiniteDifferencesAndFitsRecoverKnownParameters)
+{
+  using namespace bulk_modulus_models;
+  // K = phi dP/dphi is exact for a quadratic P on uniform phi (central differences)
+  std::vector<double> phi, P, Z, K_model;
+  for (int i = 0; i <= 20; ++i)
+    {
+      phi.push_back(0.80 + 0.009 * i);
+      P.push_back(3 * phi.back() * phi.back());
+    }
+  const auto K = finite_difference(phi, P);
+  for (std::size_t i = 1; i + 1 < phi.size(); ++i)
+    EXPECT_NEAR(K[i], phi[i] * 6 * phi[i], 1e-10);
+  // Z - Z0 = k (phi - phi0)^alpha with k = 4.2, alpha = 0.6
+  const double phi_0 = 0.80, Z_0 = 3.9;
+  for (const double f : phi)
+    Z.push_back(Z_0 + 4.2 * std::pow(f - phi_0, 0.6));
+  const auto c = fit_coordination(phi, Z, phi_0, Z_0);
+  EXPECT_TRUE(c.converged);
+  EXPECT_NEAR(c.k, 4.2, 1e-6);
+  EXPECT_NEAR(c.alpha, 0.6, 1e-6);
+  EXPECT_NEAR(c.r_squared, 1.0, 1e-10);
+  // Eq. (k2) data with phi_max = 0.993
+  for (const double f : phi)
+    K_model.push_back(equation_k2(f, 0.12, 0.993, phi_0, Z_0, 5, 0.5));
+  const auto m = fit_maximum_fraction(phi, K_model, 0.12, phi_0, Z_0, 5, 0.5, 0.85);
+  EXPECT_TRUE(m.converged);
+  EXPECT_NEAR(m.phi_max, 0.993, 1e-7);
+  EXPECT_NEAR(m.r_squared, 1.0, 1e-10);
+  // Eq. (k1) at phi = phi_0, Z = Z_0: Z0 phi0 / (4 pi) (5/2 - 1) - Z0 phi0 / (8 pi)
+  EXPECT_NEAR(equation_k1(phi_0, Z_0, phi_0, Z_0),
+              Z_0 * phi_0 / M_PI * (1.5 / 4 - 1.0 / 8),
+              1e-15);
+}
