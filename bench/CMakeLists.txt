@@ -6,3 +6,7 @@ add_executable(bench_contact bench_contact.cc)
 target_link_libraries(bench_contact softgrain_core)
 target_compile_definitions(bench_contact PRIVATE SOFTGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(bench_contact)
+
+add_executable(bench_assembly bench_assembly.cc)
+target_link_libraries(bench_assembly softgrain_core)
+deal_ii_setup_target(bench_assembly)

@@ -325,7 +325,24 @@ namespace softgrain
             centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
           }
         const double box = width() * height();
-        row.phi          = solid / box;
+        row.phi_fe       = solid / box;
+        // phi from the boundary polygons: the contact geometry (node-to-segment keeps
+        // nodes outside the other bodies' polygons, not the curved element edges
+        // between them), so sum of polygon areas <= box area; the finite-element areas
+        // exceed the polygons by the edge bulges (~0.8 % of a disk at 16 boundary
+        // nodes) and can give phi > 1 near full compression
+        double polygons = 0;
+        for (unsigned int b = 0; b < bodies.size(); ++b)
+          {
+            const auto &nodes = integrator.nodes(b);
+            for (unsigned int a = 0; a < nodes.size(); ++a)
+              {
+                const Point<2> p = integrator.node_position(a, b),
+                               q = integrator.node_position((a + 1) % nodes.size(), b);
+                polygons += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+              }
+          }
+        row.phi = polygons / box;
         std::vector<ContactForce> forces;
         for (const auto &c : integrator.contacts())
           {
@@ -451,6 +468,7 @@ namespace softgrain
                       "sigma_yy",
                       "sigma_xy",
                       "phi",
+                      "phi_fe",
                       "eps_v",
                       "K_over_E",
                       "Z",
@@ -485,6 +503,7 @@ namespace softgrain
         table.set("sigma_xy",
                   0.5 * (row.granular.sigma[0][1] + row.granular.sigma[1][0]));
         table.set("phi", row.phi);
+        table.set("phi_fe", row.phi_fe);
         table.set("eps_v", -std::log(levels[0].phi / row.phi));
         table.set("K_over_E", K[l]);
         table.set("Z", row.granular.Z);
@@ -561,6 +580,11 @@ namespace softgrain
         max_area_change = std::max(max_area_change, row.max_area_change);
       }
     JsonSummary summary;
+    // a fit that failed leaves no number rather than a NaN
+    auto set_finite = [&summary](const std::string &key, const double value) {
+      if (std::isfinite(value))
+        summary.set(key, value);
+    };
     summary.set("n_particles", n_particles);
     summary.set("friction", body_contact_parameters.friction);
     summary.set("levels", static_cast<unsigned int>(levels.size()));
@@ -568,20 +592,22 @@ namespace softgrain
     summary.set("phi0", phi_0);
     summary.set("final_P_over_E", P.back());
     summary.set("final_phi", phi.back());
-    summary.set("coordination_k", coordination.k);
-    summary.set("coordination_k_standard_error", coordination.k_error);
-    summary.set("coordination_alpha", coordination.alpha);
-    summary.set("coordination_alpha_standard_error", coordination.alpha_error);
-    summary.set("coordination_fit_R2", coordination.r_squared);
+    set_finite("coordination_k", coordination.k);
+    set_finite("coordination_k_standard_error", coordination.k_error);
+    set_finite("coordination_alpha", coordination.alpha);
+    set_finite("coordination_alpha_standard_error", coordination.alpha_error);
+    set_finite("coordination_fit_R2", coordination.r_squared);
     summary.set("b_used", model_b);
     summary.set("model_k", model_k);
     summary.set("model_alpha", model_alpha);
-    summary.set("phi_max", maximum.phi_max);
-    summary.set("phi_max_standard_error", maximum.phi_max_error);
+    set_finite("phi_max", maximum.phi_max);
+    set_finite("phi_max_standard_error", maximum.phi_max_error);
     summary.set("fit_above_phi", fit_from);
+    summary.set("coordination_fit_converged", coordination.converged);
+    summary.set("phi_max_fit_converged", maximum.converged);
     summary.set("points_above_phi", static_cast<unsigned int>(K_high.size()));
-    summary.set("R2_k1", r_squared(K_high, k1_high));
-    summary.set("R2_k2", r_squared(K_high, k2_high));
+    set_finite("R2_k1", r_squared(K_high, k1_high));
+    set_finite("R2_k2", r_squared(K_high, k2_high));
     summary.set("max_pressure_mismatch", max_mismatch);
     summary.set("max_penetration_over_d_min", max_penetration);
     summary.set("max_area_change", max_area_change);

@@ -31,7 +31,9 @@ namespace softgrain
     {
       double        applied_P_over_E = 0, P_over_E = 0;
       GranularState granular; ///< stresses divided by E
-      double        phi = 0, max_area_change = 0, max_penetration = 0; ///< over d_min
+      double        phi = 0;    ///< polygon areas / box area
+      double        phi_fe = 0; ///< finite-element areas / box area
+      double        max_area_change = 0, max_penetration = 0; ///< penetration over d_min
       unsigned int  node_contacts = 0, newton_iterations = 0, nlgs_iterations = 0;
       unsigned int  steps = 0, cuts = 0;
       double        nlgs_error = 0, seconds = 0;

@@ -1,0 +1,183 @@
+// Assembly performance against the number of particles: for N_p = 16, 64, 256, 1024
+// (Q2, 20 cells per disk, the sample of prm/isotropic_compression.prm) a fixed number of
+// Moreau-Jean steps under P/E = 1e-3 from the geometric deposit, and per step: wall
+// seconds, the share of the phases (per-body work summed over bodies: assembly,
+// factorisation, condensation; then detection and the contact solve), candidates,
+// loaded contacts, Newton iterations and NLGS sweeps; then the peak memory.
+// Usage: bench_assembly [steps=20] [threads=0 (all)] [N_p list=16,64,256,1024]
+#include <softgrain/body/body_meshes.h>
+#include <softgrain/body/deformable_body.h>
+#include <softgrain/scene/disk_packing.h>
+#include <softgrain/solver/moreau_jean_integrator.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/base/timer.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+using namespace softgrain;
+
+namespace
+{
+  /// peak resident memory of the process so far [MB] (VmHWM)
+  double
+  peak_memory_mb()
+  {
+    std::ifstream status("/proc/self/status");
+    std::string   line;
+    while (std::getline(status, line))
+      if (line.rfind("VmHWM:", 0) == 0)
+        return std::atof(line.substr(6).c_str()) / 1024.0;
+    return 0;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const unsigned int                       n_steps = argc > 1 ? std::atoi(argv[1]) : 20;
+  const unsigned int                       threads = argc > 2 ? std::atoi(argv[2]) : 0;
+  std::vector<unsigned int>                sizes   = {16, 64, 256, 1024};
+  if (argc > 3)
+    {
+      sizes.clear();
+      std::stringstream list(argv[3]);
+      std::string       item;
+      while (std::getline(list, item, ','))
+        sizes.push_back(std::atoi(item.c_str()));
+    }
+  dealii::MultithreadInfo::set_thread_limit(
+      threads == 0 ? dealii::numbers::invalid_unsigned_int : threads);
+  std::printf("# %u Moreau-Jean steps at P/E = 1e-3 from the deposit, Q2 refinement 1, "
+              "%u threads\n",
+              n_steps,
+              dealii::MultithreadInfo::n_threads());
+  std::printf("%6s %8s %10s %9s %8s %7s %7s %8s | %7s %7s %7s %7s %7s %9s\n",
+              "N_p",
+              "DoFs",
+              "candidates",
+              "contacts",
+              "s/step",
+              "newton",
+              "sweeps",
+              "setup_s",
+              "assem%",
+              "fact%",
+              "cond%",
+              "detect%",
+              "nlgs%",
+              "peak_MB");
+
+  NeoHookeanPlaneStrain::Parameters material;
+  material.young_modulus      = 1;
+  material.poisson_ratio      = 0.4999;
+  const auto              law = NeoHookeanPlaneStrain::from_parameters(material);
+  FiniteElementParameters fe;
+  fe.degree = 2;
+  MoreauJeanIntegrator::Parameters time;
+  time.time_step        = 2;
+  time.mass_damping     = 0.1;
+  time.newton_tolerance = 1e-8;
+  NlgsSolver::Parameters contact;
+  contact.tolerance      = 1e-6;
+  contact.max_iterations = 20000;
+  BodyContact::Parameters body_contact;
+  body_contact.enabled = true;
+
+  for (const unsigned int n : sizes)
+    {
+      dealii::Timer setup;
+      const auto    diameters = random_diameters(n, 1.5, 1);
+      double        area      = 0;
+      for (const double d : diameters)
+        area += M_PI * d * d / 4;
+      const double side  = std::sqrt(area / (n < 64 ? 0.6 : 0.7));
+      const auto   disks = deposit_disks(diameters, side);
+      std::vector<std::unique_ptr<DeformableBody<2>>> bodies;
+      std::vector<DeformableBody<2> *>                pointers;
+      std::size_t                                     dofs = 0;
+      for (const auto &disk : disks)
+        {
+          bodies.push_back(std::make_unique<DeformableBody<2>>(fe, law));
+          body_meshes::disk(
+              bodies.back()->triangulation(), disk.centre, 0.5 * disk.diameter, 1);
+          bodies.back()->setup();
+          pointers.push_back(bodies.back().get());
+          dofs += bodies.back()->n_dofs();
+        }
+      std::vector<RigidWall> walls(4);
+      const double           normals[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+      for (unsigned int w = 0; w < 4; ++w)
+        {
+          walls[w].normal[0] = normals[w][0];
+          walls[w].normal[1] = normals[w][1];
+          walls[w].position  = w % 2 == 0 ? 0.0 : -side;
+          walls[w].mode      = RigidWall::Mode::pressure;
+          walls[w].mass      = 0.01;
+          walls[w].pressure  = 1e-3;
+          walls[w].length    = side;
+        }
+      MoreauJeanIntegrator integrator(
+          pointers, walls, time, contact, LinearSolver::Parameters(), body_contact, 1.0);
+      const double setup_seconds = setup.wall_time();
+
+      MoreauJeanIntegrator::StepReport total;
+      unsigned int                     done = 0, candidates = 0, contacts = 0;
+      dealii::Timer                    timer;
+      double                           h = 2;
+      while (done < n_steps)
+        {
+          const auto r = integrator.step(h);
+          if (!r.converged)
+            {
+              h /= 2;
+              continue;
+            }
+          ++done;
+          total.assembly_seconds += r.assembly_seconds;
+          total.factorization_seconds += r.factorization_seconds;
+          total.condensation_seconds += r.condensation_seconds;
+          total.detection_seconds += r.detection_seconds;
+          total.contact_seconds += r.contact_seconds;
+          total.newton_iterations += r.newton_iterations;
+          total.nlgs_iterations += r.nlgs_iterations;
+          candidates      = r.candidates;
+          contacts        = r.active_contacts;
+          walls[0].length = walls[1].length = -(walls[2].position + walls[3].position);
+          walls[2].length = walls[3].length = -(walls[0].position + walls[1].position);
+          h                                 = std::min(2.0, 1.5 * h);
+        }
+      const double seconds = timer.wall_time();
+      // per-body phases are summed over bodies: shares of their total with the serial
+      // ones
+      const double parts = total.assembly_seconds + total.factorization_seconds +
+                           total.condensation_seconds + total.detection_seconds +
+                           total.contact_seconds;
+      std::printf("%6u %8zu %10u %9u %8.4f %7.2f %7.0f %8.2f | %7.1f %7.1f %7.1f %7.1f "
+                  "%7.1f %9.0f\n",
+                  n,
+                  dofs,
+                  candidates,
+                  contacts,
+                  seconds / n_steps,
+                  double(total.newton_iterations) / n_steps,
+                  double(total.nlgs_iterations) / n_steps,
+                  setup_seconds,
+                  100 * total.assembly_seconds / parts,
+                  100 * total.factorization_seconds / parts,
+                  100 * total.condensation_seconds / parts,
+                  100 * total.detection_seconds / parts,
+                  100 * total.contact_seconds / parts,
+                  peak_memory_mb());
+      std::fflush(stdout);
+    }
+  return 0;
+}
