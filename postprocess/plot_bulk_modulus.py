@@ -28,10 +28,46 @@ def k2(phi, b, phimax, phi0, Z0, k, alpha):
     return b * phi**2 / (2 * math.pi * (phimax - phi)) * (Z0 + k * np.maximum(phi - phi0, 0)**alpha)
 
 
+def summary_from_statistics(data, friction, b=0.133, k=5.0, alpha=0.5, above=0.85):
+    """What summary.json holds, for a run that was stopped before its last level (the
+    scene writes statistics.csv after every level, summary.json only at the end): Z0 and
+    phi0 from the first level, phi_max of Eq. (k2) by least squares on the relative
+    residuals for phi > above (as analysis/bulk_modulus_models.cc), the R^2 of both."""
+    from scipy.optimize import least_squares
+    phi, K, Z = data["phi"], data["K_over_E"], data["Z"]
+    phi0, Z0 = phi[0], Z[0]
+    sel = (phi > above) & (K > 0)
+    s = {"phi0": phi0, "Z0": Z0, "b_used": b, "model_k": k, "model_alpha": alpha,
+         "fit_above_phi": above, "friction": friction, "n_particles": "?",
+         "phi_max": float("nan"), "R2_k1": float("nan"), "R2_k2": float("nan")}
+    if sel.sum() >= 2:
+        top = phi[sel].max()
+        fit = least_squares(lambda x: k2(phi[sel], b, max(x[0], top + 1e-9), phi0, Z0, k, alpha) / K[sel] - 1,
+                            [min(1.0, top + 0.05)])
+        s["phi_max"] = max(fit.x[0], top + 1e-9)
+        def r2(model):
+            return 1 - np.sum((K[sel] - model)**2) / np.sum((K[sel] - K[sel].mean())**2)
+        s["R2_k1"] = r2(k1(phi[sel], Z[sel], phi0, Z0))
+        s["R2_k2"] = r2(k2(phi[sel], b, s["phi_max"], phi0, Z0, k, alpha))
+    return s
+
+
 def load(directory):
     rows = list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))
-    summary = json.load(open(os.path.join(directory, "summary.json")))
     data = {key: np.array([float(r[key]) for r in rows]) for key in ("phi", "K_over_E", "Z", "P_over_E")}
+    try:
+        summary = json.load(open(os.path.join(directory, "summary.json")))
+    except OSError:
+        friction = float("nan")
+        prm = os.path.join(directory, "friction.txt")
+        if os.path.exists(prm):
+            friction = float(open(prm).read())
+        summary = summary_from_statistics(data, friction)
+        summary["partial"] = True
+        print(f"{directory}: no summary.json (run stopped at P/E = {data['P_over_E'][-1]:.3g}); "
+              f"fitted here: phi0 = {summary['phi0']:.4f}, Z0 = {summary['Z0']:.3f}, "
+              f"phi_max = {summary['phi_max']:.4f}, R2 (k1) = {summary['R2_k1']:.3f}, "
+              f"R2 (k2) = {summary['R2_k2']:.3f}")
     return data, summary
 
 
