@@ -47,7 +47,9 @@ TEST(IsotropicCompression, WallAndGranularPressureAgreeAreasKeptNoPenetration)
       EXPECT_LT(row.max_penetration, 1e-2); // over d_min
       EXPECT_GT(row.granular.pairs, 0u);
       if (l > 0)
-        EXPECT_GT(row.phi, levels[l - 1].phi);
+        {
+          EXPECT_GT(row.phi, levels[l - 1].phi);
+        }
     }
   // the compression did something: phi grew by more than the contact deformation alone
   EXPECT_GT(levels.back().phi, levels.front().phi + 0.01);
