@@ -81,31 +81,18 @@ namespace softgrain
   IsotropicCompressionScene::IsotropicCompressionScene(dealii::ParameterHandler &prm,
                                                        std::ostream             *log_)
       : output(prm.get("Output directory"))
-      , law(1, 1)
+      , common(prm)
       , log(log_)
   {
-    prm.enter_subsection("Output");
-    write_vtu = prm.get_bool("Write VTU");
-    prm.leave_subsection();
-    NeoHookeanPlaneStrain::Parameters material;
-    material.parse(prm);
-    law = NeoHookeanPlaneStrain::from_parameters(material);
-    fe_parameters.parse(prm);
-    time_parameters.parse(prm);
-    contact_parameters.parse(prm);
-    linear_parameters.parse(prm);
-    wall_parameters.parse(prm);
     body_contact_parameters.parse(prm);
     body_contact_parameters.enabled = true;
     programme.parse(prm);
     equilibrium.parse(prm);
-    if (wall_parameters.mode != RigidWall::Mode::pressure)
+    if (common.wall_parameters.mode != RigidWall::Mode::pressure)
       throw InputError("Walls/Mode must be pressure for Scene = isotropic_compression");
 
-    prm.enter_subsection("Mesh");
-    refinement            = prm.get_integer("Global refinement");
-    const double max_dofs = prm.get_double("Maximum DoFs");
-    prm.leave_subsection();
+    refinement            = common.refinement;
+    const double max_dofs = common.max_dofs;
     prm.enter_subsection("Sample");
     n_particles    = prm.get_integer("Number of particles");
     diameter_ratio = prm.get_double("Diameter ratio");
@@ -122,7 +109,7 @@ namespace softgrain
     threads = prm.get_integer("Threads");
     prm.leave_subsection();
 
-    const unsigned int k = fe_parameters.degree;
+    const unsigned int k = common.fe_parameters.degree;
     const double       dofs =
         2.0 * std::pow(k * std::sqrt(5.0 * std::pow(4.0, refinement)) + 1, 2);
     if (dofs * n_particles > max_dofs)
@@ -167,7 +154,8 @@ namespace softgrain
     double                                          mean_diameter = 0;
     for (const auto &disk : disks)
       {
-        bodies.push_back(std::make_unique<DeformableBody<2>>(fe_parameters, law));
+        bodies.push_back(
+            std::make_unique<DeformableBody<2>>(common.fe_parameters, common.law));
         body_meshes::disk(
             bodies.back()->triangulation(), disk.centre, 0.5 * disk.diameter, refinement);
         bodies.back()->setup();
@@ -188,8 +176,8 @@ namespace softgrain
         walls[w].normal[1] = normals[w][1];
         walls[w].position  = w % 2 == 0 ? 0.0 : -side;
         walls[w].mode      = RigidWall::Mode::pressure;
-        walls[w].mass      = wall_parameters.mass;
-        walls[w].friction  = wall_parameters.friction;
+        walls[w].mass      = common.wall_parameters.mass;
+        walls[w].friction  = common.wall_parameters.friction;
       }
     auto width = [&]() {
       return -(walls[0].position + walls[1].position);
@@ -205,9 +193,9 @@ namespace softgrain
 
     MoreauJeanIntegrator integrator(pointers,
                                     walls,
-                                    time_parameters,
-                                    contact_parameters,
-                                    linear_parameters,
+                                    common.time_parameters,
+                                    common.contact_parameters,
+                                    common.linear_parameters,
                                     body_contact_parameters,
                                     mean_diameter);
     if (log)
@@ -216,20 +204,20 @@ namespace softgrain
         for (const auto &body : bodies)
           n_dofs += body->n_dofs();
         *log << "isotropic compression: " << disks.size() << " disks, Q"
-             << fe_parameters.degree << " refinement " << refinement << ", " << n_dofs
-             << " DoFs, box " << side << " (phi " << initial_phi << "), mu "
+             << common.fe_parameters.degree << " refinement " << refinement << ", "
+             << n_dofs << " DoFs, box " << side << " (phi " << initial_phi << "), mu "
              << body_contact_parameters.friction << ", "
              << dealii::MultithreadInfo::n_threads() << " threads" << std::endl;
       }
 
-    const double       E = law.youngs_modulus();
+    const double       E = common.law.youngs_modulus();
     const unsigned int progress_interval =
         std::getenv("SOFTGRAIN_PROGRESS_STEPS")
             ? std::atoi(std::getenv("SOFTGRAIN_PROGRESS_STEPS"))
             : 100;
-    std::vector<LevelResult>                    levels;
-    const auto                                 &P = programme.levels;
-    double                                      h = time_parameters.time_step, h_cap = h;
+    std::vector<LevelResult> levels;
+    const auto              &P = programme.levels;
+    double                   h = common.time_parameters.time_step, h_cap = h;
     std::vector<std::pair<double, std::string>> pvd;
     for (std::size_t l = 0; l < P.size(); ++l)
       {
@@ -267,7 +255,7 @@ namespace softgrain
                            << "); retrying with " << h / 2 << " s" << std::endl;
                     h_cap = std::min(h_cap, 0.75 * h);
                     h /= 2;
-                    if (h < time_parameters.min_time_step)
+                    if (h < common.time_parameters.min_time_step)
                       throw SolverFailure("time step below the minimum at level " +
                                           std::to_string(l + 1) + ": " + report.failure);
                     continue;
@@ -369,7 +357,7 @@ namespace softgrain
         if (write_files)
           {
             write_statistics(levels);
-            if (write_vtu)
+            if (common.write_vtu)
               {
                 std::filesystem::create_directories(output.file("vtu"));
                 for (unsigned int b = 0; b < bodies.size(); ++b)

@@ -60,25 +60,12 @@ namespace softgrain
   SingleParticleScene::SingleParticleScene(dealii::ParameterHandler &prm,
                                            std::ostream             *log_)
       : output(prm.get("Output directory"))
-      , law(1, 1)
+      , common(prm)
       , log(log_)
   {
-    prm.enter_subsection("Output");
-    write_vtu = prm.get_bool("Write VTU");
-    prm.leave_subsection();
-    NeoHookeanPlaneStrain::Parameters material;
-    material.parse(prm);
-    law = NeoHookeanPlaneStrain::from_parameters(material);
-    fe_parameters.parse(prm);
-    time_parameters.parse(prm);
-    contact_parameters.parse(prm);
-    linear_parameters.parse(prm);
-    wall_parameters.parse(prm);
 
-    prm.enter_subsection("Mesh");
-    refinement            = prm.get_integer("Global refinement");
-    const double max_dofs = prm.get_double("Maximum DoFs");
-    prm.leave_subsection();
+    refinement            = common.refinement;
+    const double max_dofs = common.max_dofs;
     prm.enter_subsection("Single particle");
     diameter            = prm.get_double("Diameter");
     box_ratio           = prm.get_double("Box side over diameter");
@@ -108,21 +95,21 @@ namespace softgrain
             study.emplace_back(k, r);
       }
     prm.leave_subsection();
-    if (!study.empty() && wall_parameters.mode != RigidWall::Mode::velocity)
+    if (!study.empty() && common.wall_parameters.mode != RigidWall::Mode::velocity)
       throw InputError("Refinement study/Enabled = true needs Walls/Mode = velocity "
                        "(the study measures P/E at a fixed solid fraction)");
-    if (wall_parameters.mode == RigidWall::Mode::velocity &&
+    if (common.wall_parameters.mode == RigidWall::Mode::velocity &&
         target_phi <= M_PI / 4 / (box_ratio * box_ratio))
       throw InputError("Single particle/Target solid fraction must exceed the initial "
                        "solid fraction pi/4 / (Box side over diameter)^2");
     auto check = [&](const unsigned int k, const unsigned int r) {
-      const double dofs = 2.0 * std::pow(k * std::sqrt(5.0 * std::pow(4.0, r)) + 1, 2);
+      const double dofs = ContactSceneSettings::disk_dofs(k, r);
       if (dofs > max_dofs)
         throw InputError("parameter 'Mesh/Global refinement' = " + std::to_string(r) +
                          " with degree " + std::to_string(k) +
                          " exceeds 'Mesh/Maximum DoFs'");
     };
-    check(fe_parameters.degree, refinement);
+    check(common.fe_parameters.degree, refinement);
     for (const auto &[k, r] : study)
       check(k, r);
   }
@@ -135,9 +122,9 @@ namespace softgrain
     result.degree     = k;
     result.refinement = level;
 
-    FiniteElementParameters fe = fe_parameters;
+    FiniteElementParameters fe = common.fe_parameters;
     fe.degree                  = k;
-    DeformableBody<2> body(fe, law);
+    DeformableBody<2> body(fe, common.law);
     body_meshes::disk(body.triangulation(), Point<2>(), 0.5 * diameter, level);
     {
       // local refinement around the points where the disk first touches the walls
@@ -174,10 +161,10 @@ namespace softgrain
         walls[w].normal[0] = normals[w][0];
         walls[w].normal[1] = normals[w][1];
         walls[w].position  = -half;
-        walls[w].mode      = wall_parameters.mode;
-        walls[w].mass      = wall_parameters.mass;
-        walls[w].friction  = wall_parameters.friction;
-        walls[w].speed     = wall_parameters.speed;
+        walls[w].mode      = common.wall_parameters.mode;
+        walls[w].mass      = common.wall_parameters.mass;
+        walls[w].friction  = common.wall_parameters.friction;
+        walls[w].speed     = common.wall_parameters.speed;
         // velocity mode: close to the box whose area is A_0 / target_phi
         walls[w].target = -0.5 * std::sqrt(area_0 / target_phi);
       }
@@ -208,17 +195,21 @@ namespace softgrain
     set_lengths();
     result.phi_0 = area_0 / (width() * height());
 
-    MoreauJeanIntegrator integrator(
-        body, walls, time_parameters, contact_parameters, linear_parameters, diameter);
-    const double E = law.youngs_modulus();
+    MoreauJeanIntegrator integrator(body,
+                                    walls,
+                                    common.time_parameters,
+                                    common.contact_parameters,
+                                    common.linear_parameters,
+                                    diameter);
+    const double         E = common.law.youngs_modulus();
 
-    const bool pressure_mode = wall_parameters.mode == RigidWall::Mode::pressure;
+    const bool pressure_mode = common.wall_parameters.mode == RigidWall::Mode::pressure;
     const std::vector<double> programme =
         pressure_mode ? levels : std::vector<double>{0.0};
-    double h = time_parameters.time_step;
+    double h = common.time_parameters.time_step;
     // largest step that has not failed: the compressive geometric stiffness grows with
     // P, so a step that once failed is not tried again (no cut-regrow cycles)
-    double h_cap = time_parameters.max_time_step;
+    double h_cap = common.time_parameters.max_time_step;
     for (std::size_t l = 0; l < programme.size(); ++l)
       {
         dealii::Timer level_timer;
@@ -255,7 +246,7 @@ namespace softgrain
                            << "); retrying with " << h / 2 << " s" << std::endl;
                     h_cap = std::min(h_cap, 0.75 * h);
                     h /= 2;
-                    if (h < time_parameters.min_time_step)
+                    if (h < common.time_parameters.min_time_step)
                       throw SolverFailure("time step below the minimum at level " +
                                           std::to_string(l + 1) + ": " + report.failure);
                     continue;
@@ -411,7 +402,7 @@ namespace softgrain
         return;
       }
 
-    const RunResult     run = run_case(fe_parameters.degree, refinement);
+    const RunResult     run = run_case(common.fe_parameters.degree, refinement);
     std::vector<double> level_phi, level_P;
     for (const auto &row : run.levels)
       {
@@ -476,7 +467,8 @@ namespace softgrain
     summary.set("levels", static_cast<unsigned int>(run.levels.size()));
     summary.set("final_P_over_E", run.levels.back().P_over_E);
     summary.set("final_phi", run.levels.back().phi);
-    if (wall_parameters.mode == RigidWall::Mode::pressure && phi.size() >= 3 && !plates)
+    if (common.wall_parameters.mode == RigidWall::Mode::pressure && phi.size() >= 3 &&
+        !plates)
       {
         const auto fit = fit_single_particle_law(phi, P, run.phi_0);
         summary.set("b", fit.b);
@@ -502,9 +494,11 @@ namespace softgrain
       {
         // Hertz (plane strain cylinder): a^2 = 4 P R / (pi E*), E* = E / (1 - nu^2);
         // approach delta = 2 P (1 - nu^2) / (pi E) (2 ln(4 R / a) - 1)
-        const double E = law.youngs_modulus(), P = run.levels.back().applied_P_over_E * E;
-        const double nu = (3 * law.bulk_modulus() - 2 * law.shear_modulus()) /
-                          (2 * (3 * law.bulk_modulus() + law.shear_modulus()));
+        const double E = common.law.youngs_modulus(),
+                     P = run.levels.back().applied_P_over_E * E;
+        const double nu =
+            (3 * common.law.bulk_modulus() - 2 * common.law.shear_modulus()) /
+            (2 * (3 * common.law.bulk_modulus() + common.law.shear_modulus()));
         const double R = 0.5 * diameter, E_star = E / (1 - nu * nu);
         const double a_exact = std::sqrt(4 * P * R / (M_PI * E_star));
         const double delta_exact =
@@ -529,7 +523,7 @@ namespace softgrain
     summary.set("degree", run.degree);
     summary.set("refinement", run.refinement);
     summary.set("dofs", static_cast<long>(run.dofs));
-    summary.set("kappa_over_mu", law.bulk_modulus() / law.shear_modulus());
+    summary.set("kappa_over_mu", common.law.bulk_modulus() / common.law.shear_modulus());
     summary.set("total_seconds", run.total_seconds);
     output.write_atomically("summary.json", summary.to_string());
   }

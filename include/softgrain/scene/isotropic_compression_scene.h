@@ -6,6 +6,7 @@
 #include <softgrain/contact/nlgs_solver.h>
 #include <softgrain/contact/rigid_wall.h>
 #include <softgrain/io/output_directory.h>
+#include <softgrain/scene/contact_scene_settings.h>
 #include <softgrain/scene/disk_packing.h>
 #include <softgrain/scene/pressure_programme.h>
 #include <softgrain/scene/scene.h>
@@ -30,9 +31,9 @@ namespace softgrain
     struct LevelResult
     {
       double        applied_P_over_E = 0, P_over_E = 0;
-      GranularState granular; ///< stresses divided by E
-      double        phi = 0;    ///< polygon areas / box area
-      double        phi_fe = 0; ///< finite-element areas / box area
+      GranularState granular;            ///< stresses divided by E
+      double        phi             = 0; ///< polygon areas / box area
+      double        phi_fe          = 0; ///< finite-element areas / box area
       double        max_area_change = 0, max_penetration = 0; ///< penetration over d_min
       unsigned int  node_contacts = 0, newton_iterations = 0, nlgs_iterations = 0;
       unsigned int  steps = 0, cuts = 0;
@@ -71,25 +72,19 @@ namespace softgrain
     void
     write_statistics(const std::vector<LevelResult> &levels) const;
 
-    OutputDirectory                  output;
-    bool                             write_vtu = false;
-    NeoHookeanPlaneStrain            law;
-    FiniteElementParameters          fe_parameters;
-    MoreauJeanIntegrator::Parameters time_parameters;
-    NlgsSolver::Parameters           contact_parameters;
-    LinearSolver::Parameters         linear_parameters;
-    WallParameters                   wall_parameters;
-    BodyContact::Parameters          body_contact_parameters;
-    PressureProgramme                programme;
-    EquilibriumCriterion             equilibrium;
-    unsigned int                     refinement = 1, threads = 0;
-    unsigned int                     n_particles    = 64;
-    double                           diameter_ratio = 1.5, initial_phi = 0.7;
-    unsigned long                    seed    = 1;
-    double                           model_b = 0.133, model_k = 5, model_alpha = 0.5;
-    double                           fit_from = 0.85;
-    std::vector<Disk>                disks;
-    double                           side = 0, d_min = 0;
-    std::ostream                    *log;
+    OutputDirectory         output;
+    ContactSceneSettings    common;
+    BodyContact::Parameters body_contact_parameters;
+    PressureProgramme       programme;
+    EquilibriumCriterion    equilibrium;
+    unsigned int            refinement = 1, threads = 0;
+    unsigned int            n_particles    = 64;
+    double                  diameter_ratio = 1.5, initial_phi = 0.7;
+    unsigned long           seed    = 1;
+    double                  model_b = 0.133, model_k = 5, model_alpha = 0.5;
+    double                  fit_from = 0.85;
+    std::vector<Disk>       disks;
+    double                  side = 0, d_min = 0;
+    std::ostream           *log;
   };
 } // namespace softgrain

@@ -4,6 +4,7 @@
 #include <softgrain/contact/nlgs_solver.h>
 #include <softgrain/contact/rigid_wall.h>
 #include <softgrain/io/output_directory.h>
+#include <softgrain/scene/contact_scene_settings.h>
 #include <softgrain/scene/scene.h>
 #include <softgrain/solver/linear_solver.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
@@ -70,22 +71,16 @@ namespace softgrain
     }
 
   private:
-    OutputDirectory                  output;
-    bool                             write_vtu = false;
-    NeoHookeanPlaneStrain            law;
-    FiniteElementParameters          fe_parameters;
-    MoreauJeanIntegrator::Parameters time_parameters;
-    NlgsSolver::Parameters           contact_parameters;
-    LinearSolver::Parameters         linear_parameters;
-    WallParameters                   wall_parameters;
-    unsigned int                     refinement = 0;
-    double                           diameter = 1, box_ratio = 1, target_phi = 0.9;
-    bool                             plates              = false;
-    unsigned int                     contact_refinements = 0;
-    double                           contact_radius      = 0.2;
-    std::vector<double>              levels;
-    double                           force_tolerance = 1e-4, position_tolerance = 1e-9;
-    unsigned int                     max_steps = 500;
+    OutputDirectory      output;
+    ContactSceneSettings common;
+    unsigned int         refinement = 0;
+    double               diameter = 1, box_ratio = 1, target_phi = 0.9;
+    bool                 plates              = false;
+    unsigned int         contact_refinements = 0;
+    double               contact_radius      = 0.2;
+    std::vector<double>  levels;
+    double               force_tolerance = 1e-4, position_tolerance = 1e-9;
+    unsigned int         max_steps = 500;
     std::vector<std::pair<unsigned int, unsigned int>> study;
     std::ostream                                      *log;
   };
