@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The bulk modulus of compressed assemblies: the paper's Fig. 2 (K/E against phi for the
-first run, with Eq. (k1) evaluated on the measured Z and Eq. (k2) with its fitted phi_max)
-and, with several runs, Fig. 4 (K/E against phi for each friction coefficient, Eq. (k2)
+first run, with Eq. (k1) evaluated on the measured Z and Eq. (k2) with its fitted phi_max),
+the volumetric strain eps_v = ln(phi/phi0) against -4 (eps_l - eps_l at the first level)
+(the paper: eps_v = 4 eps_l, eps_l = <ln(l/(r_i + r_j))> over the contacts) and, with several runs, Fig. 4 (K/E against phi for each friction coefficient, Eq. (k2)
 fitted to each). Reads statistics.csv and summary.json of isotropic_compression runs.
 
 usage: postprocess/plot_bulk_modulus.py RUN [RUN ...] [--png-prefix PREFIX]
@@ -54,7 +55,7 @@ def summary_from_statistics(data, friction, b=0.133, k=5.0, alpha=0.5, above=0.8
 
 def load(directory):
     rows = list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))
-    data = {key: np.array([float(r[key]) for r in rows]) for key in ("phi", "K_over_E", "Z", "P_over_E")}
+    data = {key: np.array([float(r[key]) for r in rows]) for key in ("phi", "K_over_E", "Z", "P_over_E", "eps_v", "eps_l")}
     try:
         summary = json.load(open(os.path.join(directory, "summary.json")))
     except OSError:
@@ -103,6 +104,25 @@ def main():
     fig.tight_layout()
     fig.savefig(prefix + "bulk_modulus.png", dpi=120)
     print(prefix + "bulk_modulus.png")
+
+    # eps_v against 4 eps_l, eps_l taken from its first level: at P -> 0 the contacts sit
+    # on chords of the 16-node boundary polygons, l < r_i + r_j by a geometric offset
+    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    top = 0
+    for i, (d, s_) in enumerate(runs):
+        shift = -4 * (d["eps_l"] - d["eps_l"][0])
+        top = max(top, shift.max(), d["eps_v"].max())
+        ax.plot(shift, d["eps_v"], "o-", color=f"C{i}", ms=3,
+                label=f"mu = {s_['friction']} (eps_l at the first level {d['eps_l'][0]:.4f})")
+    ax.plot([0, top], [0, top], "k:", label=r"$\varepsilon_v = 4 |\Delta\varepsilon_\ell|$")
+    ax.set_xlabel(r"$-4 (\varepsilon_\ell - \varepsilon_{\ell,0})$, "
+                  r"$\varepsilon_\ell = \langle \ln(\ell / (r_i + r_j)) \rangle$")
+    ax.set_ylabel(r"$\varepsilon_v = \ln(\phi / \phi_0)$")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(prefix + "strains.png", dpi=120)
+    print(prefix + "strains.png")
 
     # Fig. 4
     if len(runs) > 1:

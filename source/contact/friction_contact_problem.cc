@@ -8,6 +8,32 @@
 
 namespace softgrain
 {
+  Eigen::VectorXd
+  FrictionContactProblem::velocity(const Eigen::VectorXd &r) const
+  {
+    Eigen::VectorXd u = W * r + q;
+    for (const RankOneTerm &term : rank_one)
+      {
+        double sum = 0;
+        for (const unsigned int i : term.contacts)
+          sum += r(2 * i);
+        for (const unsigned int i : term.contacts)
+          u(2 * i) += term.coefficient * sum;
+      }
+    return u;
+  }
+
+  Eigen::MatrixXd
+  FrictionContactProblem::dense_delassus() const
+  {
+    Eigen::MatrixXd dense = Eigen::MatrixXd(W);
+    for (const RankOneTerm &term : rank_one)
+      for (const unsigned int i : term.contacts)
+        for (const unsigned int j : term.contacts)
+          dense(2 * i, 2 * j) += term.coefficient;
+    return dense;
+  }
+
   namespace
   {
     /// Whitespace-separated tokens of a text file, with line numbers for messages.

@@ -89,7 +89,7 @@ namespace softgrain
                       unsigned int                 *pivots)
   {
     const unsigned int    nc = problem.n_contacts;
-    const Eigen::MatrixXd W  = Eigen::MatrixXd(problem.W);
+    const Eigen::MatrixXd W  = problem.dense_delassus();
     // LCP unknowns per contact: r_n, and if mu > 0: b+, b-, lambda
     std::vector<Eigen::Index> first(nc);
     Eigen::Index              n = 0;
@@ -148,7 +148,7 @@ namespace softgrain
         if (problem.mu(i) > 0)
           r(2 * i + 1) = z(first[i] + 1) - z(first[i] + 2);
       }
-    u = problem.W * r + problem.q;
+    u = problem.velocity(r);
     return ok;
   }
 } // namespace softgrain

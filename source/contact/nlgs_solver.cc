@@ -86,8 +86,19 @@ namespace softgrain
           if (it.col() / 2 == i)
             diagonal[i](a, it.col() % 2) = it.value();
 
+    // rank-one wall terms: contact i on term t sees c_t (sum of r_n on t)
+    std::vector<int>    term_of(nc, -1);
+    std::vector<double> term_sum(problem.rank_one.size(), 0.0);
+    for (unsigned int t = 0; t < problem.rank_one.size(); ++t)
+      for (const unsigned int i : problem.rank_one[t].contacts)
+        {
+          term_of[i] = t;
+          diagonal[i](0, 0) += problem.rank_one[t].coefficient;
+          term_sum[t] += r(2 * i);
+        }
+
     Result result;
-    u            = W * r + problem.q;
+    u            = problem.velocity(r);
     result.error = natural_map_error(problem, r, u);
     if (result.error <= settings.tolerance)
       {
@@ -110,6 +121,8 @@ namespace softgrain
                    ++it)
                 b(a) += it.value() * r(it.col());
             const Eigen::Vector2d ri = r.segment<2>(2 * i);
+            if (term_of[i] >= 0)
+              b(0) += problem.rank_one[term_of[i]].coefficient * term_sum[term_of[i]];
             b -= diagonal[i] * ri;
             const LocalContactSolution local =
                 solve_local_contact(diagonal[i], b, problem.mu(i));
@@ -118,11 +131,13 @@ namespace softgrain
             else
               r.segment<2>(2 * i) = project_on_coulomb_cone(
                   (1.0 - omega) * ri + omega * local.r, problem.mu(i));
+            if (term_of[i] >= 0)
+              term_sum[term_of[i]] += r(2 * i) - ri(0);
           }
         result.iterations = sweep;
         if (sweep % settings.check_interval == 0 || sweep == settings.max_iterations)
           {
-            u            = W * r + problem.q;
+            u            = problem.velocity(r);
             result.error = natural_map_error(problem, r, u);
             if (result.error <= settings.tolerance)
               {
@@ -131,7 +146,7 @@ namespace softgrain
               }
           }
       }
-    u              = W * r + problem.q;
+    u              = problem.velocity(r);
     result.error   = natural_map_error(problem, r, u);
     result.seconds = timer.wall_time();
     return result;

@@ -7,7 +7,8 @@ namespace softgrain
   ContactSceneSettings::ContactSceneSettings(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Output");
-    write_vtu = prm.get_bool("Write VTU");
+    write_vtu         = prm.get_bool("Write VTU");
+    progress_interval = prm.get_integer("Progress interval");
     prm.leave_subsection();
     NeoHookeanPlaneStrain::Parameters material;
     material.parse(prm);

@@ -210,11 +210,8 @@ namespace softgrain
              << dealii::MultithreadInfo::n_threads() << " threads" << std::endl;
       }
 
-    const double       E = common.law.youngs_modulus();
-    const unsigned int progress_interval =
-        std::getenv("SOFTGRAIN_PROGRESS_STEPS")
-            ? std::atoi(std::getenv("SOFTGRAIN_PROGRESS_STEPS"))
-            : 100;
+    const double             E                 = common.law.youngs_modulus();
+    const unsigned int       progress_interval = common.progress_interval;
     std::vector<LevelResult> levels;
     const auto              &P = programme.levels;
     double                   h = common.time_parameters.time_step, h_cap = h;
@@ -241,7 +238,8 @@ namespace softgrain
                                       ") not in equilibrium after " +
                                       std::to_string(equilibrium.max_steps) + " steps");
                 const double width_before = width(), height_before = height();
-                const auto   report = integrator.step(h);
+                const double h_taken = h;
+                const auto   report  = integrator.step(h);
                 row.assembly_seconds += report.assembly_seconds;
                 row.factorization_seconds += report.factorization_seconds;
                 row.condensation_seconds += report.condensation_seconds;
@@ -270,9 +268,12 @@ namespace softgrain
                 h = std::min(h_cap, 1.5 * h);
                 // the box size, not the wall positions: four pressure walls leave the
                 // whole assembly free to drift
-                const double moved     = std::max(std::abs(width() - width_before),
-                                              std::abs(height() - height_before));
-                double       imbalance = 0;
+                // as a rate: scaled to a step of the prm's Time step, so that cut
+                // steps do not pass the test more easily
+                const double moved = std::max(std::abs(width() - width_before),
+                                              std::abs(height() - height_before)) *
+                                     common.time_parameters.time_step / h_taken;
+                double imbalance = 0;
                 for (unsigned int w = 0; w < 4; ++w)
                   {
                     imbalance = std::max(imbalance,
@@ -282,7 +283,7 @@ namespace softgrain
                   }
                 balanced = moved <= equilibrium.position_tolerance * mean_diameter &&
                            imbalance <= equilibrium.force_tolerance;
-                if (log && row.steps % progress_interval == 0)
+                if (log && progress_interval > 0 && row.steps % progress_interval == 0)
                   *log << "    level " << l + 1 << " step " << row.steps << ": h " << h
                        << ", wall force imbalance " << imbalance << ", box size change "
                        << moved / mean_diameter << " d, kinetic energy "

@@ -69,7 +69,8 @@ namespace softgrain
                       Patterns::Double(1e-16, 1),
                       "... and in the last step no wall moved (single particle) / "
                       "neither box side changed (assembly, which may drift as a "
-                      "whole) by more than this fraction of d [-].");
+                      "whole; the change is scaled to a step of length 'Time "
+                      "step', i.e. a rate) by more than this fraction of d [-].");
     prm.declare_entry("Max steps per level",
                       "500",
                       Patterns::Integer(1, 10000000),

@@ -37,6 +37,12 @@ namespace softgrain
                         Patterns::Bool(),
                         "Write a VTU file per converged step and a PVD index (ParaView), "
                         "with the displacement and J - 1.");
+      prm.declare_entry("Progress interval",
+                        "100",
+                        Patterns::Integer(0, 100000000),
+                        "Steps between two progress lines inside a pressure level of "
+                        "the contact scenes (time split, forces, contacts); 0: only "
+                        "the line per level [-].");
       prm.leave_subsection();
       VerificationScene::declare(prm);
       // shared by the contact scenes

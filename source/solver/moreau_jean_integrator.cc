@@ -586,10 +586,8 @@ namespace softgrain
                   }
               }
             for (unsigned int w = 0; w < n_w; ++w)
-              if (wall_compliance[w] > 0)
-                for (const unsigned int ca : on_wall[w])
-                  for (const unsigned int cb : on_wall[w])
-                    triplets.emplace_back(2 * ca, 2 * cb, wall_compliance[w]);
+              if (wall_compliance[w] > 0 && !on_wall[w].empty())
+                problem.rank_one.push_back({wall_compliance[w], on_wall[w]});
             problem.W.resize(2 * nc, 2 * nc);
             problem.W.setFromTriplets(triplets.begin(), triplets.end());
 
@@ -611,7 +609,7 @@ namespace softgrain
                         solved                   = true;
                       }
                     else if (contact_result.error <
-                             natural_map_error(problem, r, problem.W * r + problem.q))
+                             natural_map_error(problem, r, problem.velocity(r)))
                       r = r_lemke; // a better warm start for the NLGS
                   }
               }

@@ -8,13 +8,45 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 using namespace softgrain;
 
 namespace
 {
+  /// The statistics.csv of @p directory without the columns of wall time.
+  std::vector<std::vector<std::string>>
+  statistics_without_times(const std::filesystem::path &directory)
+  {
+    std::ifstream                         in(directory / "statistics.csv");
+    std::string                           line;
+    std::vector<std::vector<std::string>> table;
+    std::vector<bool>                     keep;
+    while (std::getline(in, line))
+      {
+        std::vector<std::string> cells, kept;
+        std::stringstream        row(line);
+        std::string              cell;
+        while (std::getline(row, cell, ','))
+          cells.push_back(cell);
+        if (keep.empty())
+          for (const auto &name : cells)
+            keep.push_back(name.find("seconds") == std::string::npos);
+        for (std::size_t i = 0; i < cells.size() && i < keep.size(); ++i)
+          if (keep[i])
+            kept.push_back(cells[i]);
+        table.push_back(kept);
+      }
+    return table;
+  }
+
   std::vector<IsotropicCompressionScene::LevelResult>
-  compress(const std::string &levels, const unsigned int threads)
+  compress(const std::string           &levels,
+           const unsigned int           threads,
+           const std::filesystem::path &output = std::filesystem::temp_directory_path() /
+                                                 "softgrain_compression",
+           const std::string &extra = "")
   {
     std::filesystem::current_path(SOFTGRAIN_SOURCE_DIR);
     dealii::ParameterHandler prm;
@@ -26,9 +58,15 @@ namespace
                                 levels +
                                 "\nend\n"
                                 "subsection Parallel\n set Threads = " +
-                                std::to_string(threads) + "\nend\n");
+                                std::to_string(threads) + "\nend\n" +
+                                "set Output directory = " + output.string() + "\n" +
+                                extra);
     IsotropicCompressionScene scene(prm, nullptr);
-    return scene.compress();
+    // files only where the caller names a folder
+    const bool write_files = output.filename() != "softgrain_compression";
+    if (write_files)
+      std::filesystem::create_directories(output);
+    return scene.compress(write_files);
   }
 } // namespace
 
@@ -57,8 +95,13 @@ TEST(IsotropicCompression, WallAndGranularPressureAgreeAreasKeptNoPenetration)
 
 TEST(IsotropicCompression, OneAndTwoThreadsGiveTheSameStatistics)
 {
-  const auto one = compress("1e-4, 1e-3", 1);
-  const auto two = compress("1e-4, 1e-3", 2);
+  const auto directory = std::filesystem::temp_directory_path() / "softgrain_threads";
+  const auto one       = compress("1e-4, 1e-3", 1, directory / "one");
+  const auto two       = compress("1e-4, 1e-3", 2, directory / "two");
+  // the files too, but for the columns of wall time
+  const auto table_one = statistics_without_times(directory / "one");
+  EXPECT_EQ(table_one.size(), 3u); // header and two levels
+  EXPECT_EQ(table_one, statistics_without_times(directory / "two"));
   ASSERT_EQ(one.size(), two.size());
   for (std::size_t l = 0; l < one.size(); ++l)
     {
@@ -70,4 +113,32 @@ TEST(IsotropicCompression, OneAndTwoThreadsGiveTheSameStatistics)
       EXPECT_EQ(one[l].newton_iterations, two[l].newton_iterations);
       EXPECT_EQ(one[l].nlgs_iterations, two[l].nlgs_iterations);
     }
+}
+
+// Write VTU: one file per body and level with the field J - 1, indexed by solution.pvd
+TEST(IsotropicCompression, WritesVtuOfEveryBodyWithJMinusOne)
+{
+  const auto directory = std::filesystem::temp_directory_path() / "softgrain_vtu";
+  std::filesystem::remove_all(directory);
+  const auto levels =
+      compress("1e-4", 0, directory, "subsection Output\n set Write VTU = true\nend\n");
+  ASSERT_EQ(levels.size(), 1u);
+  std::ifstream     pvd_file(directory / "solution.pvd");
+  std::stringstream pvd;
+  pvd << pvd_file.rdbuf();
+  unsigned int datasets = 0;
+  for (std::size_t at = pvd.str().find("<DataSet"); at != std::string::npos;
+       at             = pvd.str().find("<DataSet", at + 1))
+    {
+                  ++datasets;
+                  const std::size_t begin = pvd.str().find("file=\"", at) + 6;
+                  const std::string file =
+                      pvd.str().substr(begin, pvd.str().find('"', begin) - begin);
+                  std::ifstream     vtu_file(directory / file);
+                  std::stringstream vtu;
+                  vtu << vtu_file.rdbuf();
+                  EXPECT_NE(vtu.str().find("J_minus_1"), std::string::npos) << file;
+                  EXPECT_NE(vtu.str().find("<UnstructuredGrid>"), std::string::npos) << file;
+    }
+  EXPECT_EQ(datasets, 9u); // nine bodies, one level
 }

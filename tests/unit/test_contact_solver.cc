@@ -3,6 +3,7 @@
 // independent solve (enumeration of all status combinations, or the trivial solution).
 #include <softgrain/base/exceptions.h>
 #include <softgrain/contact/friction_contact_problem.h>
+#include <softgrain/contact/lemke_solver.h>
 #include <softgrain/contact/local_coulomb_solver.h>
 #include <softgrain/contact/nlgs_solver.h>
 
@@ -260,4 +261,63 @@ TEST(ContactSolver, ProjectionOntoCoulombConeIsTheClosestPoint)
   open.q          = Eigen::Vector2d(0.02, 0);
   open.mu         = Eigen::VectorXd::Zero(1);
   EXPECT_EQ(natural_map_error(open, Eigen::Vector2d::Zero(), open.q), 0.0);
+}
+
+// A pressure wall's compliance 1/m couples all contacts on it: kept as rank-one terms,
+// the NLGS does the same Gauss-Seidel iteration as on the dense Delassus matrix (same
+// sweeps, same answer), and Lemke builds the same LCP.
+TEST(Nlgs, RankOneWallTermsEqualTheDenseDelassus)
+{
+  std::mt19937                           generator(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const unsigned int                     nc = 12;
+  Eigen::MatrixXd                        B(2 * nc, 2 * nc);
+  for (long i = 0; i < B.size(); ++i)
+    B.data()[i] = uniform(generator);
+  // sparse, SPD body part: B B^T kept on a band, plus a diagonal shift
+  Eigen::MatrixXd body = B * B.transpose() / (2 * nc);
+  for (long i = 0; i < body.rows(); ++i)
+    for (long j = 0; j < body.cols(); ++j)
+      if (std::abs(i - j) > 5)
+        body(i, j) = 0;
+  body += 2.0 * Eigen::MatrixXd::Identity(2 * nc, 2 * nc);
+
+  FrictionContactProblem split;
+  split.n_contacts = nc;
+  split.W          = body.sparseView();
+  split.rank_one   = {{50.0, {0, 2, 5, 7, 11}}, {0.5, {1, 3, 4}}};
+  split.q.resize(2 * nc);
+  split.mu.resize(nc);
+  for (unsigned int i = 0; i < nc; ++i)
+    {
+      split.q(2 * i)     = uniform(generator) - 0.3;
+      split.q(2 * i + 1) = uniform(generator);
+      split.mu(i)        = i % 3 == 0 ? 0.0 : 0.3;
+    }
+  FrictionContactProblem dense = split;
+  dense.rank_one.clear();
+  dense.W = split.dense_delassus().sparseView();
+  EXPECT_NEAR(Eigen::MatrixXd(dense.W)(0, 10), body(0, 10) + 50.0, 1e-14);
+  EXPECT_NEAR(Eigen::MatrixXd(dense.W)(2, 8), body(2, 8) + 0.5, 1e-14);
+
+  NlgsSolver::Parameters parameters;
+  parameters.tolerance = 1e-12;
+  const NlgsSolver solver(parameters);
+  Eigen::VectorXd  r_split, u_split, r_dense, u_dense;
+  const auto       a = solver.solve(split, r_split, u_split);
+  const auto       b = solver.solve(dense, r_dense, u_dense);
+  ASSERT_TRUE(a.converged);
+  ASSERT_TRUE(b.converged);
+  EXPECT_NEAR(double(a.iterations), double(b.iterations), 1.0);
+  EXPECT_LT((r_split - r_dense).norm(), 1e-9 * r_dense.norm());
+  // the split answer solves the dense problem
+  EXPECT_LT(natural_map_error(dense, r_split, dense.W * r_split + dense.q), 1e-11);
+  EXPECT_LT((split.velocity(r_split) - u_split).norm(), 1e-12);
+  EXPECT_GT(r_split.norm(), 0.0);
+
+  Eigen::VectorXd r_lemke, u_lemke;
+  if (solve_contact_lemke(split, r_lemke, u_lemke))
+    EXPECT_LT(natural_map_error(dense, r_lemke, dense.W * r_lemke + dense.q), 1e-10);
+  else
+    ADD_FAILURE() << "Lemke failed on the split problem";
 }

@@ -4,6 +4,7 @@
 #include <Eigen/Sparse>
 
 #include <string>
+#include <vector>
 
 namespace softgrain
 {
@@ -14,10 +15,28 @@ namespace softgrain
   /// problem; the contact layer builds the same object from its Delassus blocks.
   struct FrictionContactProblem
   {
+    /// W gets c e e^T over the normal rows of @p contacts: the compliance c = 1/m of a
+    /// pressure-controlled wall couples every contact on it. Kept out of the sparse W
+    /// so that a Gauss-Seidel sweep stays O(nnz(W) + n_contacts) instead of
+    /// O(contacts on the wall^2), and the wall needs no dense block.
+    struct RankOneTerm
+    {
+      double                    coefficient = 0;
+      std::vector<unsigned int> contacts;
+    };
+
     unsigned int                                 n_contacts = 0;
     Eigen::SparseMatrix<double, Eigen::RowMajor> W;
+    std::vector<RankOneTerm>                     rank_one;
     Eigen::VectorXd                              q;
     Eigen::VectorXd                              mu;
+
+    /// u = (W + sum of the rank-one terms) r + q
+    Eigen::VectorXd
+    velocity(const Eigen::VectorXd &r) const;
+    /// W with the rank-one terms, dense (for pivoting solvers and tests)
+    Eigen::MatrixXd
+    dense_delassus() const;
   };
 
   /// Reads a problem in Siconos' plain fc2d `.dat` format (dense or CSparse storage of

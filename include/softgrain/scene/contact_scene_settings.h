@@ -15,7 +15,8 @@ namespace softgrain
   /// solver, linear solver and walls.
   struct ContactSceneSettings
   {
-    bool                             write_vtu = false;
+    bool                             write_vtu         = false;
+    unsigned int                     progress_interval = 100; ///< steps, 0: none
     NeoHookeanPlaneStrain            law{1, 1};
     FiniteElementParameters          fe_parameters;
     MoreauJeanIntegrator::Parameters time_parameters;
