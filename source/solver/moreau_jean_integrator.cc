@@ -57,11 +57,13 @@ namespace softgrain
                       Patterns::Double(1e-16, 1e-2),
                       "Newton stops when the largest displacement update is below this "
                       "fraction of the body size [-].");
-    prm.declare_entry("Alert distance",
-                      "0.05",
-                      Patterns::Double(0, 10),
-                      "Node-wall pairs closer than this fraction of the body size at the "
-                      "start of a step are contact candidates [-].");
+    prm.declare_entry(
+        "Alert distance",
+        "0.05",
+        Patterns::Double(0, 10),
+        "Node-wall and node-segment pairs closer than this fraction of the "
+        "body size at the start of a step, plus twice the distance their "
+        "approach velocity covers in the step, are contact candidates [-].");
     prm.leave_subsection();
   }
 
@@ -239,19 +241,19 @@ namespace softgrain
             const Tensor<1, 2> v = s.node_velocity(a);
             for (unsigned int w = 0; w < walls.size(); ++w)
               {
-                const double g = walls[w].gap(x);
-                if (g < wall_reach[w])
+                const double g    = walls[w].gap(x);
+                const double rate = walls[w].normal * v - walls[w].velocity;
+                if (g < wall_reach[w] + 2 * h * std::max(-rate, 0.0))
                   {
                     Candidate c;
-                    c.contact.body    = b;
-                    c.contact.node    = a;
-                    c.contact.wall    = w;
-                    c.contact.normal  = walls[w].normal;
-                    const double gdot = walls[w].normal * v - walls[w].velocity;
-                    c.gap0            = g + h * (1 - theta) * gdot;
-                    c.mu              = walls[w].friction;
-                    c.n_terms         = 1;
-                    c.terms[0]        = {b, a, 1.0};
+                    c.contact.body   = b;
+                    c.contact.node   = a;
+                    c.contact.wall   = w;
+                    c.contact.normal = walls[w].normal;
+                    c.gap0           = g + h * (1 - theta) * rate;
+                    c.mu             = walls[w].friction;
+                    c.n_terms        = 1;
+                    c.terms[0]       = {b, a, 1.0};
                     candidates.push_back(c);
                   }
               }
@@ -263,16 +265,22 @@ namespace softgrain
     // node-to-segment: broad phase on the boxes of the boundary polygons
     std::vector<std::vector<Point<2>>>  polygons(states.size());
     std::vector<dealii::BoundingBox<2>> boxes;
+    double                              fastest = 0; // node speed [m/s]
     for (unsigned int b = 0; b < states.size(); ++b)
       {
         for (unsigned int a = 0; a < states[b]->boundary.size(); ++a)
-          polygons[b].push_back(states[b]->position(a));
+          {
+            polygons[b].push_back(states[b]->position(a));
+            fastest = std::max(fastest, states[b]->node_velocity(a).norm());
+          }
         boxes.emplace_back(polygons[b]);
       }
-    auto add_pass = [&](const unsigned int i, const unsigned int j) {
+    // two nodes approaching each other at most at 2 x fastest, over twice the step
+    const double reach    = alert + 4 * h * fastest;
+    auto         add_pass = [&](const unsigned int i, const unsigned int j) {
       // nodes of body i against the polygon of body j
       auto box = boxes[j];
-      box.extend(alert);
+      box.extend(reach);
       for (unsigned int a = 0; a < polygons[i].size(); ++a)
         {
           const Point<2> &x = polygons[i][a];
@@ -280,30 +288,32 @@ namespace softgrain
             continue;
           const auto p = BodyContact::project_on_polygon(x, polygons[j]);
           // a node deeper than the alert distance is not a contact we can trust
-          if (p.gap >= alert || p.gap <= -alert)
+          if (p.gap >= reach || p.gap <= -alert)
             continue;
           const unsigned int b_end = (p.segment + 1) % polygons[j].size();
-          Candidate          c;
-          c.contact.body           = i;
-          c.contact.node           = a;
-          c.contact.wall           = -1;
-          c.contact.other          = j;
-          c.contact.segment        = p.segment;
-          c.contact.xi             = p.xi;
-          c.contact.normal         = p.normal;
-          c.mu                     = body_contact_settings.friction;
-          c.n_terms                = 3;
-          c.terms[0]               = {i, a, 1.0};
-          c.terms[1]               = {j, p.segment, -(1 - p.xi)};
-          c.terms[2]               = {j, b_end, -p.xi};
           const Tensor<1, 2> v_rel = states[i]->node_velocity(a) -
                                      (1 - p.xi) * states[j]->node_velocity(p.segment) -
                                      p.xi * states[j]->node_velocity(b_end);
-          c.gap0 = p.gap + h * (1 - theta) * (p.normal * v_rel);
+          if (p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
+            continue;
+          Candidate c;
+          c.contact.body    = i;
+          c.contact.node    = a;
+          c.contact.wall    = -1;
+          c.contact.other   = j;
+          c.contact.segment = p.segment;
+          c.contact.xi      = p.xi;
+          c.contact.normal  = p.normal;
+          c.mu              = body_contact_settings.friction;
+          c.n_terms         = 3;
+          c.terms[0]        = {i, a, 1.0};
+          c.terms[1]        = {j, p.segment, -(1 - p.xi)};
+          c.terms[2]        = {j, b_end, -p.xi};
+          c.gap0            = p.gap + h * (1 - theta) * (p.normal * v_rel);
           candidates.push_back(c);
         }
     };
-    for (const auto &[i, j] : overlapping_pairs(boxes, alert))
+    for (const auto &[i, j] : overlapping_pairs(boxes, reach))
       {
         add_pass(i, j);
         if (body_contact_settings.two_passes)
