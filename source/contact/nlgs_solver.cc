@@ -37,13 +37,15 @@ namespace softgrain
         dealii::Patterns::Selection("nlgs|lemke|auto"),
         "Contact solver in time steps: nlgs (non-linear Gauss-Seidel), lemke "
         "(exact pivoting on the Stewart-Trinkle LCP, dense), auto (Lemke up "
-        "to 'Lemke maximum contacts', NLGS beyond and if Lemke fails). A "
+        "to 'Lemke maximum contacts'; beyond, the primal-dual active set method "
+        "if all contacts are frictionless; NLGS otherwise and where those fail). A "
         "body pressed by pressure-controlled walls makes W nearly rank-one "
         "per wall, where Gauss-Seidel converges very slowly.");
     prm.declare_entry("Lemke maximum contacts",
                       "300",
                       Integer(1, 100000),
-                      "Largest contact set that 'auto' gives to Lemke [-].");
+                      "Largest LCP that 'auto' gives to Lemke: one unknown per "
+                      "frictionless contact, four per frictional one [-].");
     prm.leave_subsection();
   }
 

@@ -259,6 +259,7 @@ namespace softgrain
                     continue;
                   }
                 ++row.steps;
+                row.mass_shifts += report.mass_shifts;
                 row.newton_iterations += report.newton_iterations;
                 row.nlgs_iterations += report.nlgs_iterations;
                 row.nlgs_error = std::max(row.nlgs_error, report.nlgs_error);
@@ -473,6 +474,7 @@ namespace softgrain
                       "nlgs_error",
                       "steps",
                       "cuts",
+                      "mass_shifts",
                       "seconds",
                       "assembly_seconds",
                       "factorization_seconds",
@@ -508,6 +510,7 @@ namespace softgrain
         table.set("nlgs_error", row.nlgs_error);
         table.set("steps", row.steps);
         table.set("cuts", row.cuts);
+        table.set("mass_shifts", row.mass_shifts);
         table.set("seconds", row.seconds);
         table.set("assembly_seconds", row.assembly_seconds);
         table.set("factorization_seconds", row.factorization_seconds);

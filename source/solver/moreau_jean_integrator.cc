@@ -1,4 +1,5 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/lemke_solver.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
 
@@ -52,6 +53,25 @@ namespace softgrain
                       "25",
                       Patterns::Integer(1, 1000),
                       "Newton iterations per time step before the step is cut [-].");
+    prm.declare_entry(
+        "Maximum mass shift",
+        "0",
+        Patterns::Double(0, 1e12),
+        "Where the iteration matrix A is not positive definite (the compressive "
+        "geometric stiffness of a body under high pressure makes its rotation look "
+        "unstable beyond rho/h^2: the contacts' load stiffness is not in A), add "
+        "s M to A with s = 1, 4, 16, ... up to this value. The residual keeps the "
+        "true M: a converged Newton step is unchanged, a linearly implicit step "
+        "gains inertia, which leaves states at rest unchanged. 0: cut the step [-].");
+    prm.declare_entry(
+        "Linearly implicit",
+        "false",
+        Patterns::Bool(),
+        "Accept every step after one Newton iteration (the linearly implicit "
+        "Moreau-Jean scheme): the error of a step is of second order in its "
+        "increment and a state at rest is an exact equilibrium (the residual of "
+        "one step drives the next), so quasi-static levels reach the same states "
+        "with one contact solve per step instead of one per Newton iteration.");
     prm.declare_entry("Newton tolerance",
                       "1e-10",
                       Patterns::Double(1e-16, 1e-2),
@@ -79,6 +99,8 @@ namespace softgrain
     mass_damping      = prm.get_double("Rayleigh mass damping");
     stiffness_damping = prm.get_double("Rayleigh stiffness damping");
     max_newton        = prm.get_integer("Max Newton iterations");
+    linearly_implicit = prm.get_bool("Linearly implicit");
+    max_mass_shift    = prm.get_double("Maximum mass shift");
     newton_tolerance  = prm.get_double("Newton tolerance");
     alert_distance    = prm.get_double("Alert distance");
     prm.leave_subsection();
@@ -139,6 +161,7 @@ namespace softgrain
     std::string               failure;
     double                    min_J = 1, max_J = 1, update = 0;
     double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0;
+    unsigned int shifts = 0; ///< shifted factorisations in this step
   };
 
   MoreauJeanIntegrator::MoreauJeanIntegrator(std::vector<DeformableBody<2> *> bodies,
@@ -287,8 +310,10 @@ namespace softgrain
           if (!box.point_inside(x))
             continue;
           const auto p = BodyContact::project_on_polygon(x, polygons[j]);
-          // a node deeper than the alert distance is not a contact we can trust
-          if (p.gap >= reach || p.gap <= -alert)
+          // a node deeper than a tenth of the body size is not a contact we can trust
+          // (it may be nearer another side of the polygon); not the alert distance,
+          // which may be smaller than one step's penetration at high pressure
+          if (p.gap >= reach || p.gap <= -std::max(alert, 0.1 * length_scale))
             continue;
           const unsigned int b_end = (p.segment + 1) % polygons[j].size();
           const Tensor<1, 2> v_rel = states[i]->node_velocity(a) -
@@ -389,6 +414,7 @@ namespace softgrain
         s.dv_free.reinit(s.v.size());
         s.columns.resize(s.v.size(), 2 * s.contact_nodes.size());
         s.assembly_seconds = s.factorization_seconds = s.condensation_seconds = 0;
+        s.shifts                                                              = 0;
       }
     Eigen::VectorXd r(2 * nc);
     for (unsigned int c = 0; c < nc; ++c)
@@ -415,6 +441,7 @@ namespace softgrain
           report.assembly_seconds += state->assembly_seconds;
           report.factorization_seconds += state->factorization_seconds;
           report.condensation_seconds += state->condensation_seconds;
+          report.mass_shifts += state->shifts;
         }
     };
 
@@ -461,29 +488,38 @@ namespace softgrain
       constraints.set_zero(residual);
       s.assembly_seconds += timer.wall_time();
       timer.restart();
-      // copy into Eigen (same pattern every time: analyse once)
-      {
-        std::vector<Eigen::Triplet<double>> entries;
-        entries.reserve(s.iteration_matrix.n_nonzero_elements());
-        for (unsigned int row = 0; row < s.iteration_matrix.m(); ++row)
-          for (auto e = s.iteration_matrix.begin(row); e != s.iteration_matrix.end(row);
-               ++e)
-            entries.emplace_back(row, e->column(), e->value());
-        s.eigen_matrix.resize(u.size(), u.size());
-        s.eigen_matrix.setFromTriplets(entries.begin(), entries.end());
-      }
-      if (!s.analysed)
+      // copy into Eigen (same pattern every time: analyse once); an indefinite A
+      // (compressive geometric stiffness beyond rho/h^2) is shifted by s M, s = 1, 4,
+      // 16, ... up to 'Maximum mass shift', or the step fails
+      for (double shift = 0;;)
         {
-          s.ldlt.analyzePattern(s.eigen_matrix);
-          s.analysed = true;
-        }
-      s.ldlt.factorize(s.eigen_matrix);
-      if (s.ldlt.info() != Eigen::Success || (s.ldlt.vectorD().array() <= 0).any())
-        {
-          // an indefinite A (see the Time step documentation) makes W indefinite too
-          s.ok      = false;
-          s.failure = "iteration matrix not positive definite";
-          return;
+          std::vector<Eigen::Triplet<double>> entries;
+          entries.reserve(s.iteration_matrix.n_nonzero_elements());
+          for (unsigned int row = 0; row < s.iteration_matrix.m(); ++row)
+            for (auto e = s.iteration_matrix.begin(row); e != s.iteration_matrix.end(row);
+                 ++e)
+              entries.emplace_back(row, e->column(), e->value());
+          s.eigen_matrix.resize(u.size(), u.size());
+          s.eigen_matrix.setFromTriplets(entries.begin(), entries.end());
+          if (!s.analysed)
+            {
+              s.ldlt.analyzePattern(s.eigen_matrix);
+              s.analysed = true;
+            }
+          s.ldlt.factorize(s.eigen_matrix);
+          if (s.ldlt.info() == Eigen::Success && (s.ldlt.vectorD().array() > 0).all())
+            break;
+          const double next = shift == 0 ? 1.0 : 4 * shift;
+          if (next > settings.max_mass_shift)
+            {
+              // an indefinite A makes W indefinite too
+              s.ok      = false;
+              s.failure = "iteration matrix not positive definite";
+              return;
+            }
+          s.iteration_matrix.add(next - shift, s.mass);
+          shift = next;
+          ++s.shifts;
         }
       {
         const Eigen::Map<const Eigen::VectorXd> b(residual.begin(), residual.size());
@@ -605,8 +641,12 @@ namespace softgrain
             NlgsSolver::Result contact_result;
             const auto        &contact = contact_settings;
             bool               solved  = false;
+            // Lemke's LCP has one unknown per frictionless contact, four per frictional
+            unsigned int lcp_size = 0;
+            for (unsigned int c = 0; c < nc; ++c)
+              lcp_size += problem.mu(c) > 0 ? 4 : 1;
             if (contact.method == "lemke" ||
-                (contact.method == "auto" && nc <= contact.lemke_max_contacts))
+                (contact.method == "auto" && lcp_size <= contact.lemke_max_contacts))
               {
                 Eigen::VectorXd r_lemke;
                 if (solve_contact_lemke(problem, r_lemke, u_local))
@@ -622,6 +662,25 @@ namespace softgrain
                              natural_map_error(problem, r, problem.velocity(r)))
                       r = r_lemke; // a better warm start for the NLGS
                   }
+              }
+            // frictionless sets beyond Lemke's size: the primal-dual active set method
+            if (!solved && contact.method == "auto" &&
+                lcp_size > contact.lemke_max_contacts && (problem.mu.array() == 0).all())
+              {
+                Eigen::VectorXd r_set = r, u_set;
+                const auto      set_result =
+                    ActiveSetSolver::solve(problem, r_set, u_set, contact.tolerance);
+                report.active_set_iterations += set_result.iterations;
+                if (set_result.converged)
+                  {
+                    r                        = r_set;
+                    contact_result.converged = true;
+                    contact_result.error     = set_result.error;
+                    solved                   = true;
+                  }
+                else if (set_result.error <
+                         natural_map_error(problem, r, problem.velocity(r)))
+                  r = r_set; // a better warm start for the NLGS
               }
             if (!solved && contact.method != "lemke")
               contact_result = nlgs.solve(problem, r, u_local);
@@ -679,7 +738,8 @@ namespace softgrain
         double update = 0;
         for (const auto &state : states)
           update = std::max(update, state->update);
-        if (update <= settings.newton_tolerance || (it > 1 && update <= 1e-14))
+        if (update <= settings.newton_tolerance || (it > 1 && update <= 1e-14) ||
+            settings.linearly_implicit)
           {
             report.converged = true;
             break;

@@ -72,8 +72,8 @@ namespace
 
 TEST(IsotropicCompression, WallAndGranularPressureAgreeAreasKeptNoPenetration)
 {
-  const auto levels = compress("1e-4, 1e-3, 1e-2, 4e-2", 0);
-  ASSERT_EQ(levels.size(), 4u);
+  const auto levels = compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15", 0);
+  ASSERT_EQ(levels.size(), 5u);
   for (std::size_t l = 0; l < levels.size(); ++l)
     {
       const auto &row = levels[l];

@@ -1,5 +1,6 @@
 // The single-particle scene (one disk in a box of four pressure-controlled walls): the
-// equilibrium curve P(phi) does not depend on the dynamics' parameters, the contacts do
+// equilibrium curve P(phi) does not depend on the dynamics' parameters (nor on one
+// Newton iteration per step), the contacts do
 // not penetrate, the disk keeps its area, and stiff materials reach P/E = 0.5.
 #include <softgrain/scene/scene.h>
 #include <softgrain/scene/single_particle_scene.h>
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -81,13 +83,24 @@ TEST(SingleParticle, EquilibriumIndependentOfTimeStepDensityAndWallMass)
       {"time step 1", set("Time integration", "Time step", "1")},
       {"density 5", set("Time integration", "Density", "5")},
       {"wall mass 0.1", set("Walls", "Mass", "0.1")},
-      {"wall mass 0.001", set("Walls", "Mass", "0.001")}};
+      {"wall mass 0.001", set("Walls", "Mass", "0.001")},
+      // one Newton iteration per step, indefinite A shifted: the same states at rest
+      {"linearly implicit",
+       "subsection Time integration\n set Linearly implicit = true\n"
+       " set Maximum mass shift = 1e4\nend\n"}};
   for (const auto &[name, overrides] : variants)
     {
       const auto other = run(overrides);
       ASSERT_EQ(other.levels.size(), reference.levels.size()) << name;
       EXPECT_LT(pressure_difference(reference, other), 0.01) << name;
       EXPECT_LT(pressure_difference(other, reference), 0.01) << name;
+      // the levels share their applied P: the states themselves agree
+      double phi_difference = 0;
+      for (std::size_t l = 0; l < other.levels.size(); ++l)
+        phi_difference = std::max(
+            phi_difference, std::abs(other.levels[l].phi - reference.levels[l].phi));
+      std::printf("%s: largest phi difference %.2e\n", name.c_str(), phi_difference);
+      EXPECT_LT(phi_difference, 1e-6) << name;
     }
 }
 

@@ -2,6 +2,7 @@
 // the NLGS on the real Siconos problems in ../shared/fc2d/, each checked against an
 // independent solve (enumeration of all status combinations, or the trivial solution).
 #include <softgrain/base/exceptions.h>
+#include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/friction_contact_problem.h>
 #include <softgrain/contact/lemke_solver.h>
 #include <softgrain/contact/local_coulomb_solver.h>
@@ -75,6 +76,25 @@ namespace
           solutions.push_back(r);
       }
     return solutions;
+  }
+  /// A random body part of W: B B^T / n kept on a band of half-width @p band (sparse),
+  /// plus @p shift times the identity (SPD).
+  Eigen::MatrixXd
+  random_banded_spd(std::mt19937      &generator,
+                    const unsigned int n,
+                    const unsigned int band,
+                    const double       shift)
+  {
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    Eigen::MatrixXd                        B(n, n);
+    for (long i = 0; i < B.size(); ++i)
+      B.data()[i] = uniform(generator);
+    Eigen::MatrixXd body = B * B.transpose() / n;
+    for (long i = 0; i < body.rows(); ++i)
+      for (long j = 0; j < body.cols(); ++j)
+        if (std::abs(i - j) > long(band))
+          body(i, j) = 0;
+    return body + shift * Eigen::MatrixXd::Identity(n, n);
   }
 } // namespace
 
@@ -271,16 +291,7 @@ TEST(Nlgs, RankOneWallTermsEqualTheDenseDelassus)
   std::mt19937                           generator(7);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   const unsigned int                     nc = 12;
-  Eigen::MatrixXd                        B(2 * nc, 2 * nc);
-  for (long i = 0; i < B.size(); ++i)
-    B.data()[i] = uniform(generator);
-  // sparse, SPD body part: B B^T kept on a band, plus a diagonal shift
-  Eigen::MatrixXd body = B * B.transpose() / (2 * nc);
-  for (long i = 0; i < body.rows(); ++i)
-    for (long j = 0; j < body.cols(); ++j)
-      if (std::abs(i - j) > 5)
-        body(i, j) = 0;
-  body += 2.0 * Eigen::MatrixXd::Identity(2 * nc, 2 * nc);
+  const Eigen::MatrixXd body = random_banded_spd(generator, 2 * nc, 5, 2.0);
 
   FrictionContactProblem split;
   split.n_contacts = nc;
@@ -320,4 +331,52 @@ TEST(Nlgs, RankOneWallTermsEqualTheDenseDelassus)
     EXPECT_LT(natural_map_error(dense, r_lemke, dense.W * r_lemke + dense.q), 1e-10);
   else
     ADD_FAILURE() << "Lemke failed on the split problem";
+}
+
+// The frictionless active set method on random SPD problems with wall terms: the exact
+// LCP solution (natural-map error at round-off, the same impulses as Lemke) in a few
+// iterations; with friction it declines.
+TEST(ActiveSet, FrictionlessProblemsSolvedExactlyAsByLemke)
+{
+  std::mt19937                           generator(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  unsigned int                           most_iterations = 0;
+  for (unsigned int trial = 0; trial < 20; ++trial)
+    {
+      const unsigned int     nc   = 40;
+      const Eigen::MatrixXd  body = random_banded_spd(generator, 2 * nc, 7, 1.0);
+      FrictionContactProblem problem;
+      problem.n_contacts = nc;
+      problem.W          = body.sparseView();
+      problem.rank_one   = {{30.0, {0, 5, 9, 13, 20}}, {3.0, {2, 3, 30, 31}}};
+      problem.q.resize(2 * nc);
+      for (long i = 0; i < problem.q.size(); ++i)
+        problem.q(i) = uniform(generator) - (i % 2 == 0 ? 0.2 : 0.0);
+      problem.mu = Eigen::VectorXd::Zero(nc);
+
+      Eigen::VectorXd r, u, r_lemke, u_lemke;
+      const auto      result = ActiveSetSolver::solve(problem, r, u, 1e-12);
+      ASSERT_TRUE(result.converged) << "trial " << trial;
+      EXPECT_LT(result.error, 1e-12);
+      EXPECT_LT(natural_map_error(problem, r, problem.dense_delassus() * r + problem.q),
+                1e-12);
+      ASSERT_TRUE(solve_contact_lemke(problem, r_lemke, u_lemke));
+      EXPECT_LT((r - r_lemke).norm(), 1e-9 * (1 + r_lemke.norm())) << "trial " << trial;
+      EXPECT_GT((r.array() > 0).count(), 0);
+      EXPECT_LT((r.array() > 0).count(), long(nc)); // some open, some closed
+      most_iterations = std::max(most_iterations, result.iterations);
+      // a warm start from the answer: one iteration
+      const auto again = ActiveSetSolver::solve(problem, r, u, 1e-12);
+      EXPECT_TRUE(again.converged);
+      EXPECT_EQ(again.iterations, 1u);
+    }
+  EXPECT_LE(most_iterations, 15u);
+  // friction: not its problem
+  FrictionContactProblem frictional;
+  frictional.n_contacts = 1;
+  frictional.W          = Eigen::MatrixXd::Identity(2, 2).sparseView();
+  frictional.q          = Eigen::Vector2d(-1, 0.5);
+  frictional.mu         = Eigen::VectorXd::Constant(1, 0.3);
+  Eigen::VectorXd r, u;
+  EXPECT_FALSE(ActiveSetSolver::solve(frictional, r, u, 1e-12).converged);
 }

@@ -36,7 +36,7 @@ namespace softgrain
       double        phi_fe          = 0; ///< finite-element areas / box area
       double        max_area_change = 0, max_penetration = 0; ///< penetration over d_min
       unsigned int  node_contacts = 0, newton_iterations = 0, nlgs_iterations = 0;
-      unsigned int  steps = 0, cuts = 0;
+      unsigned int  steps = 0, cuts = 0, mass_shifts = 0;
       double        nlgs_error = 0, seconds = 0;
       double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
              detection_seconds = 0, contact_seconds = 0;

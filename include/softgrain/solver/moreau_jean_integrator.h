@@ -45,6 +45,8 @@ namespace softgrain
       double       mass_damping      = 0;
       double       stiffness_damping = 0;
       unsigned int max_newton        = 25;
+      bool         linearly_implicit = false; ///< one Newton iteration per step
+      double       max_mass_shift    = 0;     ///< s of A + s M where A is indefinite
       double       newton_tolerance  = 1e-10;
       double       alert_distance    = 0.05;
 
@@ -73,16 +75,18 @@ namespace softgrain
     {
       bool         converged = false;
       std::string  failure;
-      unsigned int newton_iterations = 0;
-      unsigned int nlgs_iterations   = 0;
-      double       nlgs_error        = 0;
-      unsigned int candidates        = 0;
-      unsigned int active_contacts   = 0;
-      double       max_penetration   = 0; ///< max(-gap) over the contacts [m]
-      double       min_J             = 1;
-      double       max_J             = 1;
-      double       kinetic_energy    = 0;
-      unsigned int contact_solves    = 0;
+      unsigned int newton_iterations     = 0;
+      unsigned int nlgs_iterations       = 0;
+      double       nlgs_error            = 0;
+      unsigned int candidates            = 0;
+      unsigned int active_contacts       = 0;
+      double       max_penetration       = 0; ///< max(-gap) over the contacts [m]
+      double       min_J                 = 1;
+      double       max_J                 = 1;
+      double       kinetic_energy        = 0;
+      unsigned int contact_solves        = 0;
+      unsigned int mass_shifts           = 0; ///< shifted factorisations (all bodies)
+      unsigned int active_set_iterations = 0; ///< of the frictionless active set
       /// wall time of the phases of the step [s]; the per-body phases are summed over
       /// bodies (they run in parallel, so the sum may exceed the step's wall time)
       double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
