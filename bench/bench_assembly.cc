@@ -1,10 +1,12 @@
 // Assembly performance against the number of particles: for N_p = 16, 64, 256, 1024
-// (Q2, 20 cells per disk, the sample of prm/isotropic_compression.prm) a fixed number of
-// Moreau-Jean steps under P/E = 1e-3 from the geometric deposit, and per step: wall
-// seconds, the share of the phases (per-body work summed over bodies: assembly,
-// factorisation, condensation; then detection and the contact solve), candidates,
-// loaded contacts, Newton iterations and NLGS sweeps; then the peak memory.
-// Usage: bench_assembly [steps=20] [threads=0 (all)] [N_p list=16,64,256,1024]
+// (Q2, 20 cells per disk, the sample and solver settings of
+// prm/isotropic_compression.prm: linearly implicit steps, Lemke / active set / NLGS) a
+// fixed number of Moreau-Jean steps under P/E = 1e-3 from the geometric deposit, and per
+// step: wall seconds, the share of the phases (per-body work summed over bodies:
+// assembly, factorisation, condensation; then detection and the contact solve),
+// candidates, loaded contacts, Newton iterations, NLGS sweeps and active-set iterations;
+// then the peak memory. Usage: bench_assembly [steps=20] [threads=0 (all)] [N_p
+// list=16,64,256,1024]
 #include <softgrain/body/body_meshes.h>
 #include <softgrain/body/deformable_body.h>
 #include <softgrain/scene/disk_packing.h>
@@ -60,7 +62,7 @@ main(int argc, char **argv)
               "%u threads\n",
               n_steps,
               dealii::MultithreadInfo::n_threads());
-  std::printf("%6s %8s %10s %9s %8s %7s %7s %8s | %7s %7s %7s %7s %7s %9s\n",
+  std::printf("%6s %8s %10s %9s %8s %7s %7s %7s %8s | %7s %7s %7s %7s %7s %9s\n",
               "N_p",
               "DoFs",
               "candidates",
@@ -68,6 +70,7 @@ main(int argc, char **argv)
               "s/step",
               "newton",
               "sweeps",
+              "aset",
               "setup_s",
               "assem%",
               "fact%",
@@ -86,9 +89,14 @@ main(int argc, char **argv)
   time.time_step        = 2;
   time.mass_damping     = 0.1;
   time.newton_tolerance = 1e-8;
+  // as prm/isotropic_compression.prm
+  time.alert_distance    = 0.01;
+  time.linearly_implicit = true;
+  time.max_mass_shift    = 1e4;
   NlgsSolver::Parameters contact;
   contact.tolerance      = 1e-6;
   contact.max_iterations = 20000;
+  contact.check_interval = 10;
   BodyContact::Parameters body_contact;
   body_contact.enabled = true;
 
@@ -149,6 +157,7 @@ main(int argc, char **argv)
           total.contact_seconds += r.contact_seconds;
           total.newton_iterations += r.newton_iterations;
           total.nlgs_iterations += r.nlgs_iterations;
+          total.active_set_iterations += r.active_set_iterations;
           candidates      = r.candidates;
           contacts        = r.active_contacts;
           walls[0].length = walls[1].length = -(walls[2].position + walls[3].position);
@@ -161,22 +170,24 @@ main(int argc, char **argv)
       const double parts = total.assembly_seconds + total.factorization_seconds +
                            total.condensation_seconds + total.detection_seconds +
                            total.contact_seconds;
-      std::printf("%6u %8zu %10u %9u %8.4f %7.2f %7.0f %8.2f | %7.1f %7.1f %7.1f %7.1f "
-                  "%7.1f %9.0f\n",
-                  n,
-                  dofs,
-                  candidates,
-                  contacts,
-                  seconds / n_steps,
-                  double(total.newton_iterations) / n_steps,
-                  double(total.nlgs_iterations) / n_steps,
-                  setup_seconds,
-                  100 * total.assembly_seconds / parts,
-                  100 * total.factorization_seconds / parts,
-                  100 * total.condensation_seconds / parts,
-                  100 * total.detection_seconds / parts,
-                  100 * total.contact_seconds / parts,
-                  peak_memory_mb());
+      std::printf(
+          "%6u %8zu %10u %9u %8.4f %7.2f %7.0f %7.1f %8.2f | %7.1f %7.1f %7.1f %7.1f "
+          "%7.1f %9.0f\n",
+          n,
+          dofs,
+          candidates,
+          contacts,
+          seconds / n_steps,
+          double(total.newton_iterations) / n_steps,
+          double(total.nlgs_iterations) / n_steps,
+          double(total.active_set_iterations) / n_steps,
+          setup_seconds,
+          100 * total.assembly_seconds / parts,
+          100 * total.factorization_seconds / parts,
+          100 * total.condensation_seconds / parts,
+          100 * total.detection_seconds / parts,
+          100 * total.contact_seconds / parts,
+          peak_memory_mb());
       std::fflush(stdout);
     }
   return 0;

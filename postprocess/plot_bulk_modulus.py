@@ -60,9 +60,19 @@ def load(directory):
         summary = json.load(open(os.path.join(directory, "summary.json")))
     except OSError:
         friction = float("nan")
-        prm = os.path.join(directory, "friction.txt")
-        if os.path.exists(prm):
-            friction = float(open(prm).read())
+        prm = os.path.join(directory, "parameters.prm")
+        if os.path.exists(prm):  # written by softgrain at the start of a run
+            section = []
+            for line in open(prm):
+                words = line.split()
+                if words[:1] == ["subsection"]:
+                    section.append(" ".join(words[1:]))
+                elif words[:1] == ["end"] and section:
+                    section.pop()
+                elif section[-1:] == ["Body contact"] and line.strip().startswith("set Friction coefficient"):
+                    friction = float(line.split("=")[1])
+        elif os.path.exists(os.path.join(directory, "friction.txt")):
+            friction = float(open(os.path.join(directory, "friction.txt")).read())
         summary = summary_from_statistics(data, friction)
         summary["partial"] = True
         print(f"{directory}: no summary.json (run stopped at P/E = {data['P_over_E'][-1]:.3g}); "

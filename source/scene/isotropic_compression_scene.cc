@@ -84,6 +84,12 @@ namespace softgrain
       , common(prm)
       , log(log_)
   {
+    {
+      // the whole parameter set of the run, written beside its results
+      std::ostringstream text;
+      prm.print_parameters(text, dealii::ParameterHandler::OutputStyle::ShortPRM);
+      parameters_used = text.str();
+    }
     body_contact_parameters.parse(prm);
     body_contact_parameters.enabled = true;
     programme.parse(prm);
@@ -525,6 +531,7 @@ namespace softgrain
   IsotropicCompressionScene::run()
   {
     output.create();
+    output.write_atomically("parameters.prm", parameters_used);
     {
       CsvTable table({"body", "x", "y", "diameter"});
       for (std::size_t b = 0; b < disks.size(); ++b)

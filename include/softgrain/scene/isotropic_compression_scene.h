@@ -73,6 +73,7 @@ namespace softgrain
     write_statistics(const std::vector<LevelResult> &levels) const;
 
     OutputDirectory         output;
+    std::string             parameters_used; ///< written to parameters.prm
     ContactSceneSettings    common;
     BodyContact::Parameters body_contact_parameters;
     PressureProgramme       programme;
