@@ -75,6 +75,9 @@ def load(directory):
             friction = float(open(os.path.join(directory, "friction.txt")).read())
         summary = summary_from_statistics(data, friction)
         summary["partial"] = True
+        sample = os.path.join(directory, "sample.csv")
+        if os.path.exists(sample):
+            summary["n_particles"] = sum(1 for _ in open(sample)) - 1
         print(f"{directory}: no summary.json (run stopped at P/E = {data['P_over_E'][-1]:.3g}); "
               f"fitted here: phi0 = {summary['phi0']:.4f}, Z0 = {summary['Z0']:.3f}, "
               f"phi_max = {summary['phi_max']:.4f}, R2 (k1) = {summary['R2_k1']:.3f}, "
