@@ -150,13 +150,8 @@ main(int argc, char **argv)
               continue;
             }
           ++done;
-          total.assembly_seconds += r.assembly_seconds;
-          total.factorization_seconds += r.factorization_seconds;
-          total.condensation_seconds += r.condensation_seconds;
-          total.detection_seconds += r.detection_seconds;
-          total.contact_seconds += r.contact_seconds;
+          total.add_work(r);
           total.newton_iterations += r.newton_iterations;
-          total.nlgs_iterations += r.nlgs_iterations;
           total.active_set_iterations += r.active_set_iterations;
           candidates      = r.candidates;
           contacts        = r.active_contacts;

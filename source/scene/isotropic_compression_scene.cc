@@ -293,12 +293,14 @@ namespace softgrain
                 if (log && progress_interval > 0 && row.steps % progress_interval == 0)
                   *log << "    level " << l + 1 << " step " << row.steps << ": h " << h
                        << ", wall force imbalance " << imbalance << ", box size change "
-                       << moved / mean_diameter << " d, kinetic energy "
-                       << report.kinetic_energy << ", contacts " << report.active_contacts
-                       << "/" << report.candidates << "; seconds so far: assembly "
-                       << row.assembly_seconds << ", factorisation "
-                       << row.factorization_seconds << ", condensation "
-                       << row.condensation_seconds << ", detection "
+                       << moved / mean_diameter << " d (box " << width() / mean_diameter
+                       << " x " << height() / mean_diameter << " d), kinetic energy "
+                       << report.kinetic_energy << ", penetration "
+                       << report.max_penetration / mean_diameter << " d, contacts "
+                       << report.active_contacts << "/" << report.candidates
+                       << "; seconds so far: assembly " << row.assembly_seconds
+                       << ", factorisation " << row.factorization_seconds
+                       << ", condensation " << row.condensation_seconds << ", detection "
                        << row.detection_seconds << ", contact " << row.contact_seconds
                        << ", nlgs sweeps " << row.nlgs_iterations << std::endl;
               }

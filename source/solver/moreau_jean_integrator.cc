@@ -8,6 +8,8 @@
 #include <deal.II/base/parallel.h>
 #include <deal.II/base/timer.h>
 
+#include <deal.II/dofs/dof_tools.h>
+
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
@@ -64,6 +66,19 @@ namespace softgrain
         "true M: a converged Newton step is unchanged, a linearly implicit step "
         "gains inertia, which leaves states at rest unchanged. 0: cut the step [-].");
     prm.declare_entry(
+        "Rotation load stiffness",
+        "true",
+        Patterns::Bool(),
+        "Add to each compressed body's iteration matrix the rank-one term a g g^T that "
+        "makes its rigid rotation r neutral again (g = M r / r^T M r, a = -f_int . (x - "
+        "c), the virial: exactly minus the geometric stiffness r^T K r of the stressed "
+        "body). The contacts' load stiffness, which keeps a body among round "
+        "frictionless neighbours neutral in rotation, is not in A; without it a body "
+        "under pressure p turns unstable in rotation once p > ~rho R^2 / (4 h^2), and "
+        "a mass shift then slows the whole packing. Applied by Sherman-Morrison, so "
+        "the sparse factorisation is kept; only the iteration matrix changes, not the "
+        "residual, so equilibria are the same [-].");
+    prm.declare_entry(
         "Linearly implicit",
         "false",
         Patterns::Bool(),
@@ -91,18 +106,19 @@ namespace softgrain
   MoreauJeanIntegrator::Parameters::parse(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Time integration");
-    time_step         = prm.get_double("Time step");
-    min_time_step     = prm.get_double("Minimum time step");
-    max_time_step     = time_step;
-    theta             = prm.get_double("Theta");
-    density           = prm.get_double("Density");
-    mass_damping      = prm.get_double("Rayleigh mass damping");
-    stiffness_damping = prm.get_double("Rayleigh stiffness damping");
-    max_newton        = prm.get_integer("Max Newton iterations");
-    linearly_implicit = prm.get_bool("Linearly implicit");
-    max_mass_shift    = prm.get_double("Maximum mass shift");
-    newton_tolerance  = prm.get_double("Newton tolerance");
-    alert_distance    = prm.get_double("Alert distance");
+    time_step               = prm.get_double("Time step");
+    min_time_step           = prm.get_double("Minimum time step");
+    max_time_step           = time_step;
+    theta                   = prm.get_double("Theta");
+    density                 = prm.get_double("Density");
+    mass_damping            = prm.get_double("Rayleigh mass damping");
+    stiffness_damping       = prm.get_double("Rayleigh stiffness damping");
+    max_newton              = prm.get_integer("Max Newton iterations");
+    linearly_implicit       = prm.get_bool("Linearly implicit");
+    max_mass_shift          = prm.get_double("Maximum mass shift");
+    rotation_load_stiffness = prm.get_bool("Rotation load stiffness");
+    newton_tolerance        = prm.get_double("Newton tolerance");
+    alert_distance          = prm.get_double("Alert distance");
     prm.leave_subsection();
     if (min_time_step > time_step)
       throw InputError("Time integration/Minimum time step must not exceed Time step");
@@ -128,6 +144,70 @@ namespace softgrain
         }
       if (area < 0)
         std::reverse(boundary.begin(), boundary.end());
+      // per DoF: its component, the DoF of the other component at the same node, and
+      // its reference support point (for the rigid rotation field)
+      const auto &dof_handler = body_.dof_handler();
+      const auto &fe          = dof_handler.get_fe();
+      dof_component.resize(dof_handler.n_dofs());
+      dof_partner.resize(dof_handler.n_dofs());
+      dof_reference.resize(dof_handler.n_dofs());
+      dealii::DoFTools::map_dofs_to_support_points(
+          body_.mapping(), dof_handler, dof_reference);
+      std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        {
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+            {
+              const auto [component, base] = fe.system_to_component_index(i);
+              dof_component[indices[i]]    = component;
+              dof_partner[indices[i]] =
+                  indices[fe.component_to_system_index(1 - component, base)];
+            }
+        }
+    }
+
+    /// The rigid rotation about the mass centre at displacement u, r = e_z x (x - c),
+    /// its virial a = rhs . (x - c) (rhs = -f_int), and g = M r / (r^T M r). Frame
+    /// invariance of the stored energy gives r^T K r = f_int . (x - c) = -a at any
+    /// state, so K + a g g^T is neutral in rotation.
+    void
+    rotation_term(const Vector<double> &u, const Vector<double> &rhs)
+    {
+      const std::size_t n = u.size();
+      Vector<double>    x(n), lumped(n), ones(n);
+      ones = 1.0;
+      mass.vmult(lumped, ones);
+      double centre[2] = {0, 0}, weight[2] = {0, 0};
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          x(i) = dof_reference[i][dof_component[i]] + u(i);
+          centre[dof_component[i]] += lumped(i) * x(i);
+          weight[dof_component[i]] += lumped(i);
+        }
+      Vector<double> r(n);
+      rotation_virial = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const unsigned int d = dof_component[i];
+          const double       other =
+              x(dof_partner[i]) - centre[1 - d] / weight[1 - d]; // the other coordinate
+          r(i) = d == 0 ? -other : other;
+          rotation_virial += rhs(i) * (x(i) - centre[d] / weight[d]);
+        }
+      Vector<double> Mr(n);
+      mass.vmult(Mr, r);
+      rotation_g = Eigen::Map<const Eigen::VectorXd>(Mr.begin(), n) / (r * Mr);
+    }
+
+    /// y = (A + a g g^T)^-1 b given A^-1 b (columns of y) and z = A^-1 g
+    void
+    apply_rotation_term(Eigen::MatrixXd &y) const
+    {
+      if (rotation_scale == 0)
+        return;
+      const Eigen::RowVectorXd gy = rotation_g.transpose() * y;
+      y -= (rotation_scale / rotation_denominator) * rotation_z * gy;
     }
 
     Point<2>
@@ -162,6 +242,12 @@ namespace softgrain
     double                    min_J = 1, max_J = 1, update = 0;
     double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0;
     unsigned int shifts = 0; ///< shifted factorisations in this step
+    // rigid rotation term (Rotation load stiffness)
+    std::vector<Point<2>>                        dof_reference;
+    std::vector<unsigned char>                   dof_component;
+    std::vector<dealii::types::global_dof_index> dof_partner;
+    Eigen::VectorXd                              rotation_g, rotation_z; ///< g and A^-1 g
+    double rotation_virial = 0, rotation_scale = 0, rotation_denominator = 1;
   };
 
   MoreauJeanIntegrator::MoreauJeanIntegrator(std::vector<DeformableBody<2> *> bodies,
@@ -235,7 +321,7 @@ namespace softgrain
   }
 
   std::vector<MoreauJeanIntegrator::Candidate>
-  MoreauJeanIntegrator::detect(const double h) const
+  MoreauJeanIntegrator::detect(const double h, const std::set<ForcedKey> &forced) const
   {
     const double           theta = settings.theta;
     const double           alert = settings.alert_distance * length_scale;
@@ -266,7 +352,8 @@ namespace softgrain
               {
                 const double g    = walls[w].gap(x);
                 const double rate = walls[w].normal * v - walls[w].velocity;
-                if (g < wall_reach[w] + 2 * h * std::max(-rate, 0.0))
+                if (g < wall_reach[w] + 2 * h * std::max(-rate, 0.0) ||
+                    forced.count({b, a, static_cast<int>(w)}) > 0)
                   {
                     Candidate c;
                     c.contact.body   = b;
@@ -307,19 +394,21 @@ namespace softgrain
       for (unsigned int a = 0; a < polygons[i].size(); ++a)
         {
           const Point<2> &x = polygons[i][a];
-          if (!box.point_inside(x))
+          const bool      must =
+              !forced.empty() && forced.count({i, a, -1 - static_cast<int>(j)}) > 0;
+          if (!must && !box.point_inside(x))
             continue;
           const auto p = BodyContact::project_on_polygon(x, polygons[j]);
           // a node deeper than a tenth of the body size is not a contact we can trust
           // (it may be nearer another side of the polygon); not the alert distance,
           // which may be smaller than one step's penetration at high pressure
-          if (p.gap >= reach || p.gap <= -std::max(alert, 0.1 * length_scale))
+          if ((!must && p.gap >= reach) || p.gap <= -std::max(alert, 0.1 * length_scale))
             continue;
           const unsigned int b_end = (p.segment + 1) % polygons[j].size();
           const Tensor<1, 2> v_rel = states[i]->node_velocity(a) -
                                      (1 - p.xi) * states[j]->node_velocity(p.segment) -
                                      p.xi * states[j]->node_velocity(b_end);
-          if (p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
+          if (!must && p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
             continue;
           Candidate c;
           c.contact.body    = i;
@@ -350,16 +439,79 @@ namespace softgrain
   MoreauJeanIntegrator::StepReport
   MoreauJeanIntegrator::step(const double h)
   {
+    // what a repetition restores (a failed attempt restores the bodies itself)
+    struct Saved
+    {
+      Vector<double> u, v, cells;
+    };
+    std::vector<Saved> saved(states.size());
+    for (unsigned int b = 0; b < states.size(); ++b)
+      saved[b] = {states[b]->body->displacement(),
+                  states[b]->velocity,
+                  states[b]->body->cell_fields()};
+    const std::vector<RigidWall>                  walls0      = walls;
+    const std::vector<double>                     wall_force0 = wall_force;
+    const std::map<WarmStartKey, Eigen::Vector2d> warm_start0 = warm_start;
+    // a node that penetrates by more than this at the end of the step without having
+    // been a candidate: the detection did not foresee the step's motion (typically the
+    // first step after a pressure increase), so the step is repeated with it
+    const double        tolerance = 0.1 * settings.alert_distance * length_scale;
+    std::set<ForcedKey> forced;
+    StepReport          discarded; // the time of repeated attempts counts too
+    for (unsigned int repeat = 0;; ++repeat)
+      {
+        StepReport report = attempt(h, forced);
+        report.repeats    = repeat;
+        report.add_work(discarded);
+        if (!report.converged || repeat == 3)
+          return report;
+        std::set<ForcedKey> was_candidate;
+        for (const auto &c : last_candidates)
+          was_candidate.insert(
+              {c.body, c.node, c.wall >= 0 ? c.wall : -1 - static_cast<int>(c.other)});
+        const std::size_t n_forced = forced.size();
+        for (const auto &c : detect(0))
+          if (c.gap0 < -tolerance)
+            {
+              const ForcedKey k{c.contact.body,
+                                c.contact.node,
+                                c.contact.wall >= 0
+                                    ? c.contact.wall
+                                    : -1 - static_cast<int>(c.contact.other)};
+              if (was_candidate.count(k) == 0)
+                forced.insert(k);
+            }
+        if (forced.size() == n_forced)
+          return report;
+        discarded = report; // includes the earlier attempts
+        for (unsigned int b = 0; b < states.size(); ++b)
+          {
+            states[b]->body->displacement() = saved[b].u;
+            states[b]->velocity             = saved[b].v;
+            states[b]->body->cell_fields()  = saved[b].cells;
+          }
+        walls      = walls0;
+        wall_force = wall_force0;
+        warm_start = warm_start0;
+      }
+  }
+
+  MoreauJeanIntegrator::StepReport
+  MoreauJeanIntegrator::attempt(const double h, const std::set<ForcedKey> &forced)
+  {
     StepReport         report;
     const double       theta      = settings.theta;
     const double       step_scale = theta * h;
     const unsigned int n_w        = walls.size();
     const unsigned int n_b        = states.size();
 
-    dealii::Timer      detection_timer;
-    auto               candidates = detect(h);
-    const unsigned int nc         = candidates.size();
-    report.candidates             = nc;
+    dealii::Timer detection_timer;
+    auto          candidates = detect(h, forced);
+    last_candidates.clear();
+    for (const auto &c : candidates)
+      last_candidates.push_back(c.contact);
+    const unsigned int nc = candidates.size();
+    report.candidates     = nc;
     // compliance slots: the nodes that appear in some contact's H, per body
     for (auto &state : states)
       {
@@ -470,6 +622,15 @@ namespace softgrain
       //   R = M (v - v+) + h theta (-f_int+) + h (1 - theta) previous_force - h C v+
       s.iteration_matrix.copy_from(K);
       s.iteration_matrix *= h * settings.stiffness_damping + step_scale * step_scale;
+      s.rotation_scale = 0;
+      if (settings.rotation_load_stiffness)
+        {
+          s.rotation_term(u, rhs);
+          if (s.rotation_virial > 0)
+            s.rotation_scale =
+                (h * settings.stiffness_damping + step_scale * step_scale) *
+                s.rotation_virial;
+        }
       s.iteration_matrix.add(1.0 + h * settings.mass_damping, s.mass);
       Vector<double> residual(u.size()), tmp(u.size()), diff(s.v0);
       diff -= s.v;
@@ -507,8 +668,26 @@ namespace softgrain
               s.analysed = true;
             }
           s.ldlt.factorize(s.eigen_matrix);
-          if (s.ldlt.info() == Eigen::Success && (s.ldlt.vectorD().array() > 0).all())
-            break;
+          if (s.ldlt.info() == Eigen::Success)
+            {
+              const long negative = (s.ldlt.vectorD().array() <= 0).count();
+              if (s.rotation_scale > 0)
+                {
+                  // (A + a g g^T): det scales by 1 + a g^T A^-1 g, and a positive
+                  // rank-one term removes at most one negative eigenvalue, so it is
+                  // positive definite iff A is and the factor is positive, or A has
+                  // one negative eigenvalue and the factor is negative
+                  s.rotation_z = s.ldlt.solve(s.rotation_g);
+                  s.rotation_denominator =
+                      1 + s.rotation_scale * s.rotation_g.dot(s.rotation_z);
+                  if ((negative == 0 && s.rotation_denominator > 0) ||
+                      (negative == 1 && s.rotation_denominator < 0 &&
+                       (s.ldlt.vectorD().array() != 0).all()))
+                    break;
+                }
+              else if (negative == 0)
+                break;
+            }
           const double next = shift == 0 ? 1.0 : 4 * shift;
           if (next > settings.max_mass_shift)
             {
@@ -523,7 +702,8 @@ namespace softgrain
         }
       {
         const Eigen::Map<const Eigen::VectorXd> b(residual.begin(), residual.size());
-        const Eigen::VectorXd                   x = s.ldlt.solve(b);
+        Eigen::MatrixXd                         x = s.ldlt.solve(b);
+        s.apply_rotation_term(x);
         std::copy(x.data(), x.data() + x.size(), s.dv_free.begin());
         constraints.distribute(s.dv_free);
       }
@@ -539,6 +719,7 @@ namespace softgrain
             for (unsigned int d = 0; d < 2; ++d)
               unit(s.boundary[s.contact_nodes[k]].dofs[d], 2 * k + d) = 1.0;
           s.columns = s.ldlt.solve(unit);
+          s.apply_rotation_term(s.columns);
           if (constraints.n_constraints() > 0)
             for (long j = 0; j < s.columns.cols(); ++j)
               {

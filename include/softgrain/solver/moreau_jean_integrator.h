@@ -10,6 +10,7 @@
 
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -47,8 +48,10 @@ namespace softgrain
       unsigned int max_newton        = 25;
       bool         linearly_implicit = false; ///< one Newton iteration per step
       double       max_mass_shift    = 0;     ///< s of A + s M where A is indefinite
-      double       newton_tolerance  = 1e-10;
-      double       alert_distance    = 0.05;
+      bool         rotation_load_stiffness =
+          true; ///< neutral rigid rotation of compressed bodies
+      double newton_tolerance = 1e-10;
+      double alert_distance   = 0.05;
 
       /// subsection "Time integration"
       static void
@@ -87,10 +90,25 @@ namespace softgrain
       unsigned int contact_solves        = 0;
       unsigned int mass_shifts           = 0; ///< shifted factorisations (all bodies)
       unsigned int active_set_iterations = 0; ///< of the frictionless active set
+      /// repetitions of the step with nodes that were not candidates at its start but
+      /// penetrated by its end (a wall or a body moving further than detection foresaw)
+      unsigned int repeats = 0;
       /// wall time of the phases of the step [s]; the per-body phases are summed over
       /// bodies (they run in parallel, so the sum may exceed the step's wall time)
       double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
              detection_seconds = 0, contact_seconds = 0;
+
+      /// adds the phase times and the NLGS sweeps of @p other
+      void
+      add_work(const StepReport &other)
+      {
+        assembly_seconds += other.assembly_seconds;
+        factorization_seconds += other.factorization_seconds;
+        condensation_seconds += other.condensation_seconds;
+        detection_seconds += other.detection_seconds;
+        contact_seconds += other.contact_seconds;
+        nlgs_iterations += other.nlgs_iterations;
+      }
     };
 
     MoreauJeanIntegrator(std::vector<DeformableBody<2> *> bodies,
@@ -158,9 +176,16 @@ namespace softgrain
       Term     terms[3];
     };
     using WarmStartKey = std::tuple<unsigned int, unsigned int, int, unsigned int>;
+    /// (body, node, wall) or (body, node, -1 - other body): a node made a candidate
+    using ForcedKey = std::tuple<unsigned int, unsigned int, int>;
 
+    /// Candidates at the current state: pairs within reach of a step h, and the
+    /// @p forced ones whatever their gap.
     std::vector<Candidate>
-    detect(double h) const;
+    detect(double h, const std::set<ForcedKey> &forced = {}) const;
+    /// The step proper; step() repeats it with missed nodes forced into detection.
+    StepReport
+    attempt(double h, const std::set<ForcedKey> &forced);
     static WarmStartKey
     key(const Contact &c);
 
@@ -172,6 +197,7 @@ namespace softgrain
     BodyContact::Parameters                 body_contact_settings;
     double                                  length_scale;
     std::vector<Contact>                    active;
+    std::vector<Contact>                    last_candidates; ///< of the last attempt
     std::vector<double>                     wall_force;
     std::map<WarmStartKey, Eigen::Vector2d> warm_start;
   };
