@@ -8,8 +8,10 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/timer.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -236,6 +238,9 @@ namespace softgrain
             for (auto &wall : walls)
               wall.pressure = stage * E;
             bool balanced = false;
+            // (time, width, height) of the stage's last steps, for the averaged change
+            std::deque<std::array<double, 3>> history{{0.0, width(), height()}};
+            double                            time = 0;
             while (!balanced)
               {
                 if (row.steps >= equilibrium.max_steps)
@@ -243,7 +248,6 @@ namespace softgrain
                                       " (P/E = " + std::to_string(P[l]) +
                                       ") not in equilibrium after " +
                                       std::to_string(equilibrium.max_steps) + " steps");
-                const double width_before = width(), height_before = height();
                 const double h_taken = h;
                 const auto   report  = integrator.step(h);
                 row.assembly_seconds += report.assembly_seconds;
@@ -276,10 +280,17 @@ namespace softgrain
                 // the box size, not the wall positions: four pressure walls leave the
                 // whole assembly free to drift
                 // as a rate: scaled to a step of the prm's Time step, so that cut
-                // steps do not pass the test more easily
-                const double moved = std::max(std::abs(width() - width_before),
-                                              std::abs(height() - height_before)) *
-                                     common.time_parameters.time_step / h_taken;
+                // steps do not pass the test more easily; over the last 'Averaging
+                // steps' steps, so that the walls' jitter at the solver tolerance
+                // averages out
+                time += h_taken;
+                history.push_back({time, width(), height()});
+                if (history.size() > equilibrium.averaging_steps + 1)
+                  history.pop_front();
+                const auto  &then = history.front();
+                const double moved =
+                    std::max(std::abs(width() - then[1]), std::abs(height() - then[2])) *
+                    common.time_parameters.time_step / (time - then[0]);
                 double imbalance = 0;
                 for (unsigned int w = 0; w < 4; ++w)
                   {
@@ -288,7 +299,8 @@ namespace softgrain
                                                   walls[w].applied_force()) /
                                              walls[w].applied_force());
                   }
-                balanced = moved <= equilibrium.position_tolerance * mean_diameter &&
+                balanced = history.size() == equilibrium.averaging_steps + 1 &&
+                           moved <= equilibrium.position_tolerance * mean_diameter &&
                            imbalance <= equilibrium.force_tolerance;
                 if (log && progress_interval > 0 && row.steps % progress_interval == 0)
                   *log << "    level " << l + 1 << " step " << row.steps << ": h " << h

@@ -71,6 +71,15 @@ namespace softgrain
                       "neither box side changed (assembly, which may drift as a "
                       "whole; the change is scaled to a step of length 'Time "
                       "step', i.e. a rate) by more than this fraction of d [-].");
+    prm.declare_entry(
+        "Averaging steps",
+        "1",
+        Patterns::Integer(1, 10000),
+        "Assembly: the box size change is taken between now and this many steps "
+        "back (as a rate, and a stage of a level lasts at least this many steps). A "
+        "light pressure wall jitters by about h^2 F / m_wall times the contact "
+        "solver's tolerance per step without moving on average; a drift does not "
+        "average out. 1: the last step only [-].");
     prm.declare_entry("Max steps per level",
                       "500",
                       Patterns::Integer(1, 10000000),
@@ -85,6 +94,7 @@ namespace softgrain
     force_tolerance    = prm.get_double("Force tolerance");
     position_tolerance = prm.get_double("Position tolerance");
     max_steps          = prm.get_integer("Max steps per level");
+    averaging_steps    = prm.get_integer("Averaging steps");
     prm.leave_subsection();
   }
 } // namespace softgrain

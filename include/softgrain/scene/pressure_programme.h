@@ -24,6 +24,7 @@ namespace softgrain
     double       force_tolerance    = 1e-4;
     double       position_tolerance = 1e-9;
     unsigned int max_steps          = 500;
+    unsigned int averaging_steps    = 1; ///< assembly: box change over this many steps
 
     static void
     declare(dealii::ParameterHandler &prm);
