@@ -223,6 +223,10 @@ namespace softgrain
     std::vector<LevelResult> levels;
     const auto              &P = programme.levels;
     double                   h = common.time_parameters.time_step, h_cap = h;
+    // a cut lowers the cap on h; 20 accepted steps in a row raise it again by 1 / 0.75,
+    // up to Time step (most cuts are one contact solve that missed its tolerance, and
+    // a cap that only falls leaves the later levels at a tenth of the step)
+    unsigned int                                accepted_in_a_row = 0;
     std::vector<std::pair<double, std::string>> pvd;
     for (std::size_t l = 0; l < P.size(); ++l)
       {
@@ -261,7 +265,8 @@ namespace softgrain
                     if (log)
                       *log << "    cut: step of " << h << " s failed (" << report.failure
                            << "); retrying with " << h / 2 << " s" << std::endl;
-                    h_cap = std::min(h_cap, 0.75 * h);
+                    h_cap             = std::min(h_cap, 0.75 * h);
+                    accepted_in_a_row = 0;
                     h /= 2;
                     if (h < common.time_parameters.min_time_step)
                       throw SolverFailure("time step below the minimum at level " +
@@ -276,6 +281,8 @@ namespace softgrain
                 row.max_penetration =
                     std::max(row.max_penetration, report.max_penetration);
                 set_lengths();
+                if (++accepted_in_a_row % 20 == 0)
+                  h_cap = std::min(common.time_parameters.time_step, h_cap / 0.75);
                 h = std::min(h_cap, 1.5 * h);
                 // the box size, not the wall positions: four pressure walls leave the
                 // whole assembly free to drift
