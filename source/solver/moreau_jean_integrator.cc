@@ -151,6 +151,7 @@ namespace softgrain
       dof_component.resize(dof_handler.n_dofs());
       dof_partner.resize(dof_handler.n_dofs());
       dof_reference.resize(dof_handler.n_dofs());
+      internal_force.reinit(dof_handler.n_dofs());
       dealii::DoFTools::map_dofs_to_support_points(
           body_.mapping(), dof_handler, dof_reference);
       std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
@@ -168,11 +169,14 @@ namespace softgrain
     }
 
     /// The rigid rotation about the mass centre at displacement u, r = e_z x (x - c),
-    /// its virial a = rhs . (x - c) (rhs = -f_int), and g = M r / (r^T M r). Frame
-    /// invariance of the stored energy gives r^T K r = f_int . (x - c) = -a at any
-    /// state, so K + a g g^T is neutral in rotation.
+    /// its virial a = -f_int . (x - c), and g = M r / (r^T M r). Frame invariance of
+    /// the stored energy gives r^T K r = f_int . (x - c) = -a at any state, so
+    /// K + a g g^T is neutral in rotation. f_int is the raw internal force (three-field:
+    /// at the cell fields of the iterate); the condensed right-hand side adds
+    /// G (H r_J + r_p), which is not part of the identity and, in linearly implicit
+    /// steps, had made a <= 0 so that the term was never applied.
     void
-    rotation_term(const Vector<double> &u, const Vector<double> &rhs)
+    rotation_term(const Vector<double> &u, const Vector<double> &f_int)
     {
       const std::size_t n = u.size();
       Vector<double>    x(n), lumped(n), ones(n);
@@ -193,7 +197,7 @@ namespace softgrain
           const double       other =
               x(dof_partner[i]) - centre[1 - d] / weight[1 - d]; // the other coordinate
           r(i) = d == 0 ? -other : other;
-          rotation_virial += rhs(i) * (x(i) - centre[d] / weight[d]);
+          rotation_virial -= f_int(i) * (x(i) - centre[d] / weight[d]);
         }
       Vector<double> Mr(n);
       mass.vmult(Mr, r);
@@ -247,7 +251,9 @@ namespace softgrain
     std::vector<unsigned char>                   dof_component;
     std::vector<dealii::types::global_dof_index> dof_partner;
     Eigen::VectorXd                              rotation_g, rotation_z; ///< g and A^-1 g
-    double rotation_virial = 0, rotation_scale = 0, rotation_denominator = 1;
+    Vector<double> internal_force; ///< raw f_int at the iterate
+    double         rotation_virial = 0, rotation_scale = 0, rotation_denominator = 1;
+    double         rotation_neutral = 0; ///< the scale that makes the rotation neutral
   };
 
   MoreauJeanIntegrator::MoreauJeanIntegrator(std::vector<DeformableBody<2> *> bodies,
@@ -608,8 +614,14 @@ namespace softgrain
       SparseMatrix<double> &K           = s.tangent;
       const auto           &constraints = s.body->hanging_node_constraints();
       Vector<double>        rhs(u.size());
-      const AssemblyStatus  status =
-          s.body->assemble_serial(u, DeadLoad<2>(), 0.0, constraints, &K, &rhs, nullptr);
+      const AssemblyStatus  status = s.body->assemble_serial(
+          u,
+          DeadLoad<2>(),
+          0.0,
+          constraints,
+          &K,
+          &rhs,
+          settings.rotation_load_stiffness ? &s.internal_force : nullptr);
       if (!status.admissible)
         {
           s.ok      = false;
@@ -625,11 +637,12 @@ namespace softgrain
       s.rotation_scale = 0;
       if (settings.rotation_load_stiffness)
         {
-          s.rotation_term(u, rhs);
+          s.rotation_term(u, s.internal_force);
           if (s.rotation_virial > 0)
             s.rotation_scale =
                 (h * settings.stiffness_damping + step_scale * step_scale) *
                 s.rotation_virial;
+          s.rotation_neutral = s.rotation_scale;
         }
       s.iteration_matrix.add(1.0 + h * settings.mass_damping, s.mass);
       Vector<double> residual(u.size()), tmp(u.size()), diff(s.v0);
@@ -675,14 +688,26 @@ namespace softgrain
                 {
                   // (A + a g g^T): det scales by 1 + a g^T A^-1 g, and a positive
                   // rank-one term removes at most one negative eigenvalue, so it is
-                  // positive definite iff A is and the factor is positive, or A has
-                  // one negative eigenvalue and the factor is negative
-                  s.rotation_z = s.ldlt.solve(s.rotation_g);
-                  s.rotation_denominator =
-                      1 + s.rotation_scale * s.rotation_g.dot(s.rotation_z);
-                  if ((negative == 0 && s.rotation_denominator > 0) ||
-                      (negative == 1 && s.rotation_denominator < 0 &&
-                       (s.ldlt.vectorD().array() != 0).all()))
+                  // positive definite iff A is (the factor is then positive), or A
+                  // has one negative eigenvalue and the factor is negative. Neutral
+                  // rotation (a = the virial) can leave a mode of rotation coupled
+                  // to torsion slightly negative: then the rotation is stiffened,
+                  // a = 2 / (-g^T A^-1 g) (twice the least that makes it definite),
+                  // up to 10x the virial, before the mass shift
+                  s.rotation_z    = s.ldlt.solve(s.rotation_g);
+                  const double gz = s.rotation_g.dot(s.rotation_z);
+                  if (negative == 1 && gz < 0 && (s.ldlt.vectorD().array() != 0).all())
+                    {
+                      s.rotation_scale = std::max(s.rotation_scale, -2 / gz);
+                      if (s.rotation_scale <= 10 * s.rotation_neutral)
+                        {
+                          s.rotation_denominator = 1 + s.rotation_scale * gz;
+                          break;
+                        }
+                      s.rotation_scale = s.rotation_neutral;
+                    }
+                  s.rotation_denominator = 1 + s.rotation_scale * gz;
+                  if (negative == 0)
                     break;
                 }
               else if (negative == 0)
