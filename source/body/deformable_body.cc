@@ -9,7 +9,9 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/numerics/data_out.h>
+
 #include <deal.II/numerics/data_postprocessor.h>
+#include <limits>
 
 #include <algorithm>
 #include <cmath>
@@ -533,27 +535,57 @@ namespace softgrain
     return status;
   }
 
+  namespace
+  {
+    /// Calls visit(det F, JxW) at every quadrature point of displacement @p state.
+    template <int dim, typename Visitor>
+    void
+    visit_jacobians(const Mapping<dim>       &mapping,
+                    const FiniteElement<dim> &fe,
+                    const Quadrature<dim>    &quadrature,
+                    const DoFHandler<dim>    &dofs,
+                    const Vector<double>     &state,
+                    Visitor                 &&visit)
+    {
+      FEValues<dim> fe_values(
+          mapping, fe, quadrature, update_gradients | update_JxW_values);
+      std::vector<Tensor<2, dim>> grad_u(quadrature.size());
+      for (const auto &cell : dofs.active_cell_iterators())
+        {
+          fe_values.reinit(cell);
+          fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(state, grad_u);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              Tensor<2, dim> F = grad_u[q];
+              for (unsigned int d = 0; d < dim; ++d)
+                F[d][d] += 1.0;
+              visit(determinant(F), fe_values.JxW(q));
+            }
+        }
+    }
+  } // namespace
+
   template <int dim>
   double
   DeformableBody<dim>::current_volume(const Vector<double> &state) const
   {
-    FEValues<dim> fe_values(
-        *mapping_q, fe, quadrature, update_gradients | update_JxW_values);
-    std::vector<Tensor<2, dim>> grad_u(quadrature.size());
-    double                      volume = 0;
-    for (const auto &cell : dofs.active_cell_iterators())
-      {
-        fe_values.reinit(cell);
-        fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(state, grad_u);
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
-          {
-            Tensor<2, dim> F = grad_u[q];
-            for (unsigned int d = 0; d < dim; ++d)
-              F[d][d] += 1.0;
-            volume += determinant(F) * fe_values.JxW(q);
-          }
-      }
+    double volume = 0;
+    visit_jacobians(
+        *mapping_q, fe, quadrature, dofs, state, [&](const double J, const double JxW) {
+          volume += J * JxW;
+        });
     return volume;
+  }
+
+  template <int dim>
+  double
+  DeformableBody<dim>::min_jacobian(const Vector<double> &state) const
+  {
+    double min_J = std::numeric_limits<double>::max();
+    visit_jacobians(*mapping_q, fe, quadrature, dofs, state, [&](const double J, double) {
+      min_J = std::min(min_J, J);
+    });
+    return min_J;
   }
 
   template <int dim>

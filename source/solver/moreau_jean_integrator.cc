@@ -955,6 +955,27 @@ namespace softgrain
     if (!report.converged)
       return restore("Newton did not converge in " + std::to_string(settings.max_newton) +
                      " iterations");
+    // a linearly implicit step was assembled at its start, not its end: an element
+    // inverted by the update would make every later step fail, whatever its length
+    if (settings.linearly_implicit)
+      {
+        std::vector<double> min_J(n_b, 1.0);
+        dealii::parallel::apply_to_subranges(
+            0u,
+            n_b,
+            [&](const unsigned int begin, const unsigned int end) {
+              for (unsigned int b = begin; b < end; ++b)
+                {
+                  const BodyState &s = *states[b];
+                  Vector<double>   u = s.u0;
+                  u.add(h * theta, s.v, h * (1 - theta), s.v0);
+                  min_J[b] = s.body->min_jacobian(u);
+                }
+            },
+            1);
+        if (*std::min_element(min_J.begin(), min_J.end()) <= 0)
+          return restore("J <= 0 at the end of the step");
+      }
 
     // --- accept: u+, v+, walls, contact impulses
     dealii::parallel::apply_to_subranges(

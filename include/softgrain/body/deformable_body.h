@@ -251,6 +251,10 @@ namespace softgrain
     /// Current area/volume: int det F dX.
     double
     current_volume(const Vector<double> &state) const;
+    /// The smallest det F over the quadrature points at displacement @p state (no
+    /// assembly: a step that was not assembled at its end state is checked with it).
+    double
+    min_jacobian(const Vector<double> &state) const;
 
     /// Current centroid: int x det F dX / int det F dX.
     Point<dim>
