@@ -1,5 +1,6 @@
 #include <softgrain/contact/active_set_solver.h>
 
+#include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 
 #include <vector>
@@ -24,7 +25,10 @@ namespace softgrain
           return result;
         }
 
-    // N: normal-normal entries of W, then the rank-one wall terms
+    // N = S + sum_w c_w e_w e_w^T: S the normal-normal entries of W (body blocks,
+    // sparse), e_w the indicator of the contacts on wall w. The wall terms are kept
+    // as rank-one factors (Woodbury) rather than written out: a wall with m contacts
+    // would add m^2 entries (1.3 GB at N_p = 256 from the deposit)
     std::vector<Eigen::Triplet<double>> entries;
     for (unsigned int i = 0; i < nc; ++i)
       for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(problem.W,
@@ -33,20 +37,32 @@ namespace softgrain
            ++it)
         if (it.col() % 2 == 0)
           entries.emplace_back(i, it.col() / 2, it.value());
-    for (const auto &term : problem.rank_one)
+    Eigen::SparseMatrix<double, Eigen::RowMajor> S(nc, nc);
+    S.setFromTriplets(entries.begin(), entries.end());
+    const auto &walls   = problem.rank_one;
+    const auto  N_times = [&](const Eigen::VectorXd &x) {
+      Eigen::VectorXd y = S * x;
+      for (const auto &term : walls)
+        {
+          double sum = 0;
+          for (const unsigned int i : term.contacts)
+            sum += x(i);
+          for (const unsigned int i : term.contacts)
+            y(i) += term.coefficient * sum;
+        }
+      return y;
+    };
+    Eigen::VectorXd diagonal = S.diagonal();
+    for (const auto &term : walls)
       for (const unsigned int i : term.contacts)
-        for (const unsigned int j : term.contacts)
-          entries.emplace_back(i, j, term.coefficient);
-    Eigen::SparseMatrix<double, Eigen::RowMajor> N(nc, nc);
-    N.setFromTriplets(entries.begin(), entries.end());
-    const Eigen::VectorXd diagonal = N.diagonal();
-    Eigen::VectorXd       q(nc), rn(nc);
+        diagonal(i) += term.coefficient;
+    Eigen::VectorXd q(nc), rn(nc);
     for (unsigned int i = 0; i < nc; ++i)
       {
         q(i)  = problem.q(2 * i);
         rn(i) = std::max(r(2 * i), 0.0);
       }
-    Eigen::VectorXd un = N * rn + q;
+    Eigen::VectorXd un = N_times(rn) + q;
 
     std::vector<char> active(nc), previous;
     for (unsigned int i = 0; i < nc; ++i)
@@ -65,27 +81,75 @@ namespace softgrain
         rn.setZero();
         if (!members.empty())
           {
+            const long                          m = members.size();
             std::vector<Eigen::Triplet<double>> block;
             for (const unsigned int i : members)
-              for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N, i);
+              for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(S, i);
                    it;
                    ++it)
                 if (index[it.col()] >= 0)
                   block.emplace_back(index[i], index[it.col()], it.value());
-            Eigen::SparseMatrix<double> NAA(members.size(), members.size());
-            NAA.setFromTriplets(block.begin(), block.end());
-            Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(NAA);
-            if (cholesky.info() != Eigen::Success ||
-                (cholesky.vectorD().array() <= 0).any())
-              break;
-            Eigen::VectorXd rhs(members.size());
-            for (std::size_t a = 0; a < members.size(); ++a)
+            // U: one column per wall with active contacts, C = diag(c_w)
+            std::vector<double> c;
+            Eigen::MatrixXd     U = Eigen::MatrixXd::Zero(m, walls.size());
+            for (const auto &term : walls)
+              {
+                bool any = false;
+                for (const unsigned int i : term.contacts)
+                  if (index[i] >= 0)
+                    {
+                      U(index[i], c.size()) = 1;
+                      any                   = true;
+                    }
+                if (any)
+                  c.push_back(term.coefficient);
+              }
+            U.conservativeResize(m, c.size());
+            Eigen::SparseMatrix<double> SAA(m, m);
+            SAA.setFromTriplets(block.begin(), block.end());
+            Eigen::VectorXd rhs(m);
+            for (long a = 0; a < m; ++a)
               rhs(a) = -q(members[a]);
-            const Eigen::VectorXd rA = cholesky.solve(rhs);
-            for (std::size_t a = 0; a < members.size(); ++a)
+            Eigen::VectorXd                                    rA;
+            Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(SAA);
+            if (cholesky.info() == Eigen::Success &&
+                (cholesky.vectorD().array() > 0).all())
+              {
+                // (S + U C U^T)^-1 b = S^-1 b - S^-1 U (C^-1 + U^T S^-1 U)^-1 U^T S^-1 b;
+                // S + U C U^T is then positive definite too (C > 0)
+                const Eigen::VectorXd y = cholesky.solve(rhs);
+                rA                      = y;
+                if (!c.empty())
+                  {
+                    const Eigen::MatrixXd Z       = cholesky.solve(U);
+                    Eigen::MatrixXd       capital = U.transpose() * Z;
+                    for (std::size_t w = 0; w < c.size(); ++w)
+                      capital(w, w) += 1.0 / c[w];
+                    rA -= Z * capital.ldlt().solve(U.transpose() * y);
+                  }
+              }
+            else
+              {
+                // S_AA singular (dependent constraints that only the walls' terms
+                // tie): the block written out, as the definition
+                Eigen::SparseMatrix<double> UCU(m, m);
+                if (!c.empty())
+                  {
+                    Eigen::MatrixXd dense =
+                        U * Eigen::VectorXd::Map(c.data(), c.size()).asDiagonal() *
+                        U.transpose();
+                    UCU = dense.sparseView();
+                  }
+                const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
+                Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
+                if (full.info() != Eigen::Success || (full.vectorD().array() <= 0).any())
+                  break;
+                rA = full.solve(rhs);
+              }
+            for (long a = 0; a < m; ++a)
               rn(members[a]) = rA(a);
           }
-        un       = N * rn + q;
+        un       = N_times(rn) + q;
         previous = active;
         for (unsigned int i = 0; i < nc; ++i)
           active[i] = rn(i) - un(i) / diagonal(i) > 0;
