@@ -226,10 +226,7 @@ namespace softgrain
     // a cut lowers the cap on h; 20 accepted steps in a row raise it again by 1 / 0.75,
     // up to Time step (most cuts are one contact solve that missed its tolerance, and
     // a cap that only falls leaves the later levels at a tenth of the step)
-    unsigned int accepted_in_a_row = 0;
-    // the length of the last accepted step: its impulses / h_last are the forces (h
-    // itself is already the next step's)
-    double                                      h_last = h;
+    unsigned int                                accepted_in_a_row = 0;
     std::vector<std::pair<double, std::string>> pvd;
     for (std::size_t l = 0; l < P.size(); ++l)
       {
@@ -277,7 +274,6 @@ namespace softgrain
                     continue;
                   }
                 ++row.steps;
-                h_last = h_taken;
                 row.mass_shifts += report.mass_shifts;
                 row.newton_iterations += report.newton_iterations;
                 row.nlgs_iterations += report.nlgs_iterations;
@@ -371,7 +367,7 @@ namespace softgrain
             ContactForce       f;
             f.body  = c.body;
             f.other = c.wall >= 0 ? -1 - c.wall : static_cast<int>(c.other);
-            f.force = (c.r(0) * c.normal + c.r(1) * t) / h_last;
+            f.force = c.force(0) * c.normal + c.force(1) * t;
             f.point = integrator.node_position(c.node, c.body);
             forces.push_back(f);
           }

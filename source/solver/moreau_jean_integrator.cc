@@ -327,8 +327,12 @@ namespace softgrain
   }
 
   std::vector<MoreauJeanIntegrator::Candidate>
-  MoreauJeanIntegrator::detect(const double h, const std::set<ForcedKey> &forced) const
+  MoreauJeanIntegrator::detect(const double               h,
+                               const std::set<ForcedKey> &forced,
+                               double                    *too_deep) const
   {
+    if (too_deep)
+      *too_deep = 0;
     const double           theta = settings.theta;
     const double           alert = settings.alert_distance * length_scale;
     std::vector<Candidate> candidates;
@@ -404,16 +408,38 @@ namespace softgrain
               !forced.empty() && forced.count({i, a, -1 - static_cast<int>(j)}) > 0;
           if (!must && !box.point_inside(x))
             continue;
-          const auto p = BodyContact::project_on_polygon(x, polygons[j]);
+          // the master points and their weights: the segment's ends, or the four
+          // spline vertices s - 1 .. s + 2
+          const unsigned int            n_j = polygons[j].size();
+          BodyContact::SplineProjection p;
+          unsigned int                  n_master = 2, master[4];
+          if (body_contact_settings.spline_surface)
+            {
+              p        = BodyContact::project_on_spline(x, polygons[j]);
+              n_master = 4;
+              for (unsigned int k = 0; k < 4; ++k)
+                master[k] = (p.segment + n_j - 1 + k) % n_j;
+            }
+          else
+            {
+              static_cast<BodyContact::Projection &>(p) =
+                  BodyContact::project_on_polygon(x, polygons[j]);
+              master[0]    = p.segment;
+              master[1]    = (p.segment + 1) % n_j;
+              p.weights[0] = 1 - p.xi;
+              p.weights[1] = p.xi;
+            }
           // a node deeper than a tenth of the body size is not a contact we can trust
           // (it may be nearer another side of the polygon); not the alert distance,
           // which may be smaller than one step's penetration at high pressure
-          if ((!must && p.gap >= reach) || p.gap <= -std::max(alert, 0.1 * length_scale))
+          const double trusted = std::max(alert, 0.1 * length_scale);
+          if (p.gap <= -trusted && too_deep)
+            *too_deep = std::max(*too_deep, -p.gap);
+          if ((!must && p.gap >= reach) || p.gap <= -trusted)
             continue;
-          const unsigned int b_end = (p.segment + 1) % polygons[j].size();
-          const Tensor<1, 2> v_rel = states[i]->node_velocity(a) -
-                                     (1 - p.xi) * states[j]->node_velocity(p.segment) -
-                                     p.xi * states[j]->node_velocity(b_end);
+          Tensor<1, 2> v_rel = states[i]->node_velocity(a);
+          for (unsigned int k = 0; k < n_master; ++k)
+            v_rel -= p.weights[k] * states[j]->node_velocity(master[k]);
           if (!must && p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
             continue;
           Candidate c;
@@ -425,11 +451,11 @@ namespace softgrain
           c.contact.xi      = p.xi;
           c.contact.normal  = p.normal;
           c.mu              = body_contact_settings.friction;
-          c.n_terms         = 3;
+          c.n_terms         = 1 + n_master;
           c.terms[0]        = {i, a, 1.0};
-          c.terms[1]        = {j, p.segment, -(1 - p.xi)};
-          c.terms[2]        = {j, b_end, -p.xi};
-          c.gap0            = p.gap + h * (1 - theta) * (p.normal * v_rel);
+          for (unsigned int k = 0; k < n_master; ++k)
+            c.terms[1 + k] = {j, master[k], -p.weights[k]};
+          c.gap0 = p.gap + h * (1 - theta) * (p.normal * v_rel);
           candidates.push_back(c);
         }
     };
@@ -458,10 +484,23 @@ namespace softgrain
     const std::vector<RigidWall>                  walls0      = walls;
     const std::vector<double>                     wall_force0 = wall_force;
     const std::map<WarmStartKey, Eigen::Vector2d> warm_start0 = warm_start;
+    const std::vector<Contact>                    active0     = active;
     // a node that penetrates by more than this at the end of the step without having
     // been a candidate: the detection did not foresee the step's motion (typically the
     // first step after a pressure increase), so the step is repeated with it
-    const double        tolerance = 0.1 * settings.alert_distance * length_scale;
+    const double tolerance = 0.1 * settings.alert_distance * length_scale;
+    const auto   undo_step = [&]() {
+      for (unsigned int b = 0; b < states.size(); ++b)
+        {
+          states[b]->body->displacement() = saved[b].u;
+          states[b]->velocity             = saved[b].v;
+          states[b]->body->cell_fields()  = saved[b].cells;
+        }
+      walls      = walls0;
+      wall_force = wall_force0;
+      warm_start = warm_start0;
+      active     = active0;
+    };
     std::set<ForcedKey> forced;
     StepReport          discarded; // the time of repeated attempts counts too
     for (unsigned int repeat = 0;; ++repeat)
@@ -469,14 +508,28 @@ namespace softgrain
         StepReport report = attempt(h, forced);
         report.repeats    = repeat;
         report.add_work(discarded);
-        if (!report.converged || repeat == 3)
+        if (!report.converged)
           return report;
         std::set<ForcedKey> was_candidate;
         for (const auto &c : last_candidates)
           was_candidate.insert(
               {c.body, c.node, c.wall >= 0 ? c.wall : -1 - static_cast<int>(c.other)});
         const std::size_t n_forced = forced.size();
-        for (const auto &c : detect(0))
+        double            too_deep = 0;
+        const auto        at_end   = detect(0, {}, &too_deep);
+        // a node this deep inside another body is no contact the step can resolve (it
+        // would be dropped, and the bodies pass through each other): the step failed
+        if (too_deep > 0)
+          {
+            undo_step();
+            report.converged = false;
+            report.failure   = "a node " + std::to_string(too_deep / length_scale) +
+                             " body sizes inside another body";
+            return report;
+          }
+        if (repeat == 3)
+          return report;
+        for (const auto &c : at_end)
           if (c.gap0 < -tolerance)
             {
               const ForcedKey k{c.contact.body,
@@ -490,15 +543,7 @@ namespace softgrain
         if (forced.size() == n_forced)
           return report;
         discarded = report; // includes the earlier attempts
-        for (unsigned int b = 0; b < states.size(); ++b)
-          {
-            states[b]->body->displacement() = saved[b].u;
-            states[b]->velocity             = saved[b].v;
-            states[b]->body->cell_fields()  = saved[b].cells;
-          }
-        walls      = walls0;
-        wall_force = wall_force0;
-        warm_start = warm_start0;
+        undo_step();
       }
   }
 
@@ -1014,6 +1059,7 @@ namespace softgrain
       {
         Contact &contact         = candidates[c].contact;
         contact.r                = r.segment<2>(2 * c);
+        contact.force            = contact.r / h;
         warm_start[key(contact)] = contact.r;
         // the gap at the end of the step with the geometry of the detection
         const Candidate &cc = candidates[c];
@@ -1021,7 +1067,7 @@ namespace softgrain
           {
             contact.gap =
                 walls[contact.wall].gap(states[contact.body]->position(contact.node));
-            wall_force[contact.wall] += contact.r(0) / h;
+            wall_force[contact.wall] += contact.force(0);
           }
         else
           {

@@ -62,6 +62,68 @@ TEST(BodyContact, ProjectionOnPolygon)
   EXPECT_NEAR(p.normal[0], 1, 1e-15);
 }
 
+TEST(BodyContact, SplineNormalIsContinuousAndTheGapGradient)
+{
+  // regular 16-gon of radius 1: a point circling just outside it at radius 1.01
+  const unsigned int    n = 16;
+  std::vector<Point<2>> polygon;
+  for (unsigned int k = 0; k < n; ++k)
+    polygon.emplace_back(std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n));
+  double largest_turn_spline = 0, largest_turn_polygon = 0, largest_gap_error = 0;
+  auto   previous         = BodyContact::project_on_spline(Point<2>(1.01, 0), polygon);
+  auto   previous_polygon = BodyContact::project_on_polygon(Point<2>(1.01, 0), polygon);
+  for (unsigned int k = 1; k <= 1600; ++k)
+    {
+      const double   t = 2 * M_PI * k / 1600;
+      const Point<2> x(1.01 * std::cos(t), 1.01 * std::sin(t));
+      const auto     p = BodyContact::project_on_spline(x, polygon);
+      const auto     q = BodyContact::project_on_polygon(x, polygon);
+      largest_turn_spline =
+          std::max(largest_turn_spline, (p.normal - previous.normal).norm());
+      largest_turn_polygon =
+          std::max(largest_turn_polygon, (q.normal - previous_polygon.normal).norm());
+      largest_gap_error = std::max(largest_gap_error, std::abs(p.gap - 0.01));
+      EXPECT_NEAR(p.normal.norm(), 1, 1e-14);
+      EXPECT_NEAR(p.weights[0] + p.weights[1] + p.weights[2] + p.weights[3], 1, 1e-14);
+      previous         = p;
+      previous_polygon = q;
+    }
+  // steps of 0.225 degrees: the spline normal turns by about that, the segment normal
+  // jumps by the vertex angle 22.5 degrees (0.39 in norm)
+  EXPECT_LT(largest_turn_spline, 2 * 2 * M_PI / 1600);
+  EXPECT_GT(largest_turn_polygon, 0.38);
+  // the spline is near the circle (the polygon's sagitta is 1 - cos(pi / 16) = 0.019)
+  EXPECT_LT(largest_gap_error, 2e-3);
+
+  // the gap's gradient by central differences: d/dx = normal, d/dvertex = -w normal
+  const Point<2> x(0.93, 0.41); // inside, between vertices 1 and 2
+  const auto     p = BodyContact::project_on_spline(x, polygon);
+  const double   e = 1e-6;
+  for (unsigned int d = 0; d < 2; ++d)
+    {
+      Point<2> plus = x, minus = x;
+      plus[d] += e;
+      minus[d] -= e;
+      EXPECT_NEAR((BodyContact::project_on_spline(plus, polygon).gap -
+                   BodyContact::project_on_spline(minus, polygon).gap) /
+                      (2 * e),
+                  p.normal[d],
+                  1e-8);
+      for (unsigned int k = 0; k < 4; ++k)
+        {
+          const unsigned int    v  = (p.segment + n - 1 + k) % n;
+          std::vector<Point<2>> up = polygon, down = polygon;
+          up[v][d] += e;
+          down[v][d] -= e;
+          EXPECT_NEAR((BodyContact::project_on_spline(x, up).gap -
+                       BodyContact::project_on_spline(x, down).gap) /
+                          (2 * e),
+                      -p.weights[k] * p.normal[d],
+                      1e-8);
+        }
+    }
+}
+
 TEST(DiskPacking, DepositIsReproducibleInsideTheBoxAndWithoutOverlap)
 {
   const auto d    = random_diameters(300, 1.5, 11);

@@ -18,9 +18,10 @@ namespace softgrain
     /// subsection "Body contact"
     struct Parameters
     {
-      bool   enabled    = false;
-      double friction   = 0;
-      bool   two_passes = true;
+      bool   enabled        = false;
+      double friction       = 0;
+      bool   two_passes     = true;
+      bool   spline_surface = false;
 
       static void
       declare(dealii::ParameterHandler &prm);
@@ -34,10 +35,25 @@ namespace softgrain
       unsigned int segment = 0; ///< from vertex segment to vertex segment + 1 (mod n)
       double       xi      = 0; ///< in [0, 1] along the segment
       Tensor<1, 2> normal;      ///< outward unit normal of the segment
-      double       gap = 0;     ///< normal . (x - segment start), negative inside
+      double       gap = 0;     ///< normal . (x - closest point), negative inside
     };
 
+    /// Closest point of the closed polygon (counter-clockwise) to @p x.
     Projection
     project_on_polygon(const Point<2> &x, const std::vector<Point<2>> &polygon);
+
+    /// Closest point on the closed C1 Catmull-Rom spline through the polygon's
+    /// vertices: on segment s, p(xi) = sum_k weights[k] vertex[s - 1 + k], k = 0..3.
+    /// Its normal is continuous from segment to segment and is the gradient of the gap
+    /// (d gap / d x = normal, d gap / d vertex = -weight normal at the closest point),
+    /// so frictionless sliding past a vertex neither turns the contact force by the
+    /// polygon's vertex angle nor makes it non-conservative.
+    struct SplineProjection : Projection
+    {
+      double weights[4] = {0, 0, 0, 0};
+    };
+
+    SplineProjection
+    project_on_spline(const Point<2> &x, const std::vector<Point<2>> &polygon);
   } // namespace BodyContact
 } // namespace softgrain

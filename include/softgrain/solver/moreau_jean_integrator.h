@@ -71,7 +71,10 @@ namespace softgrain
       double          xi = 0;
       Tensor<1, 2>    normal;
       Eigen::Vector2d r = Eigen::Vector2d::Zero(); ///< impulse (normal, tangent) [N s/m]
-      double          gap = 0;                     ///< at the end of the step [m]
+      /// r / h of the step that produced it (normal, tangent) [N/m]: the force to use in
+      /// stresses (the caller's next h may differ from the last step's)
+      Eigen::Vector2d force = Eigen::Vector2d::Zero();
+      double          gap   = 0; ///< at the end of the step [m]
     };
 
     struct StepReport
@@ -173,16 +176,20 @@ namespace softgrain
       double   gap0; ///< g + h (1 - theta) dg/dt at the start: the gap offset
       double   mu;
       unsigned n_terms;
-      Term     terms[3];
+      Term     terms[5]; ///< the node, then up to four master nodes
     };
     using WarmStartKey = std::tuple<unsigned int, unsigned int, int, unsigned int>;
     /// (body, node, wall) or (body, node, -1 - other body): a node made a candidate
     using ForcedKey = std::tuple<unsigned int, unsigned int, int>;
 
     /// Candidates at the current state: pairs within reach of a step h, and the
-    /// @p forced ones whatever their gap.
+    /// @p forced ones whatever their gap. Nodes deeper inside another body than
+    /// max(alert distance, a tenth of the body size) are no candidates (their closest
+    /// segment may be on the far side); @p too_deep, if given, gets the deepest.
     std::vector<Candidate>
-    detect(double h, const std::set<ForcedKey> &forced = {}) const;
+    detect(double                     h,
+           const std::set<ForcedKey> &forced   = {},
+           double                    *too_deep = nullptr) const;
     /// The step proper; step() repeats it with missed nodes forced into detection.
     StepReport
     attempt(double h, const std::set<ForcedKey> &forced);
