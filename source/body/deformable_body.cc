@@ -228,7 +228,8 @@ namespace softgrain
             status.max_J = std::max(status.max_J, J[q]);
             if (!(J[q] > 0.0))
               {
-                status.admissible = false;
+                status.admissible   = false;
+                status.inadmissible = "det F <= 0";
                 return status;
               }
           }
@@ -297,7 +298,8 @@ namespace softgrain
                 J_tilde[q] = 1.0 + J_tilde_minus_1;
                 if (!(J_tilde[q] > 0.0))
                   {
-                    status.admissible = false;
+                    status.admissible   = false;
+                    status.inadmissible = "J~ <= 0";
                     return status;
                   }
                 const double dU  = law.pressure(J_tilde[q]);
@@ -532,6 +534,8 @@ namespace softgrain
           }
       }
     status.admissible = status.min_J > 0.0;
+    if (!status.admissible)
+      status.inadmissible = "det F <= 0";
     return status;
   }
 

@@ -45,6 +45,29 @@ namespace softgrain
     }
 
     Projection
+    project_on_segment(const Point<2>              &x,
+                       const std::vector<Point<2>> &polygon,
+                       const unsigned int           s)
+    {
+      Projection         p;
+      const Point<2>    &a  = polygon[s];
+      const Tensor<1, 2> d  = polygon[(s + 1) % polygon.size()] - a;
+      const double       l2 = d * d;
+      p.segment             = s;
+      if (l2 == 0)
+        {
+          p.gap = std::numeric_limits<double>::max();
+          return p;
+        }
+      p.xi           = std::clamp(((x - a) * d) / l2, 0.0, 1.0);
+      const double l = std::sqrt(l2);
+      p.normal[0]    = d[1] / l;
+      p.normal[1]    = -d[0] / l;
+      p.gap          = p.normal * (x - a);
+      return p;
+    }
+
+    Projection
     project_on_polygon(const Point<2> &x, const std::vector<Point<2>> &polygon)
     {
       Projection best;
@@ -52,25 +75,31 @@ namespace softgrain
       const auto n             = polygon.size();
       for (unsigned int s = 0; s < n; ++s)
         {
-          const Point<2>    &a  = polygon[s];
-          const Tensor<1, 2> d  = polygon[(s + 1) % n] - a;
-          const double       l2 = d * d;
-          if (l2 == 0)
+          const Point<2> &a = polygon[s];
+          if (polygon[(s + 1) % n] == a)
             continue;
-          const double xi       = std::clamp(((x - a) * d) / l2, 0.0, 1.0);
-          const double distance = (x - (a + xi * d)).norm_square();
+          const Projection p = project_on_segment(x, polygon, s);
+          const double     distance =
+              (x - (a + p.xi * (polygon[(s + 1) % n] - a))).norm_square();
           if (distance < best_distance)
             {
-              best_distance  = distance;
-              best.segment   = s;
-              best.xi        = xi;
-              const double l = std::sqrt(l2);
-              best.normal[0] = d[1] / l;
-              best.normal[1] = -d[0] / l;
-              best.gap       = best.normal * (x - a);
+              best_distance = distance;
+              best          = p;
             }
         }
       return best;
+    }
+
+    bool
+    is_reflex_vertex(const std::vector<Point<2>> &polygon, const unsigned int v)
+    {
+      const auto         n    = polygon.size();
+      const Tensor<1, 2> into = polygon[v] - polygon[(v + n - 1) % n];
+      const Tensor<1, 2> out  = polygon[(v + 1) % n] - polygon[v];
+      // sin of the turn below -0.05 (3 degrees): a nearly straight vertex (a flat
+      // interface) flips between convex and reflex with round-off-sized motion, and
+      // a second, nearly parallel constraint there only makes W singular
+      return into[0] * out[1] - into[1] * out[0] < -0.05 * into.norm() * out.norm();
     }
 
     namespace

@@ -46,6 +46,16 @@ namespace softgrain
                       Integer(1, 100000),
                       "Largest LCP that 'auto' gives to Lemke: one unknown per "
                       "frictionless contact, four per frictional one [-].");
+    prm.declare_entry(
+        "Regularisation",
+        "1e-10",
+        Double(0, 1e-2),
+        "Compliance added to every contact in time steps for the direct methods (Lemke, "
+        "active set): they solve W + eps I, eps this fraction of the Delassus matrix's "
+        "mean diagonal entry; 0: W itself. Two passes make rows nearly dependent where "
+        "a node sits in a notch of the other body (held by both segments of the reflex "
+        "vertex, while the vertex node is held by the node's own segments), and there "
+        "Lemke's pivoting fails on W. The NLGS, the fallback, solves W [-].");
     prm.leave_subsection();
   }
 
@@ -59,6 +69,7 @@ namespace softgrain
     check_interval     = prm.get_integer("Error check interval");
     method             = prm.get("Method");
     lemke_max_contacts = prm.get_integer("Lemke maximum contacts");
+    regularisation     = prm.get_double("Regularisation");
     prm.leave_subsection();
   }
 

@@ -280,6 +280,7 @@ namespace softgrain
                 row.nlgs_error = std::max(row.nlgs_error, report.nlgs_error);
                 row.max_penetration =
                     std::max(row.max_penetration, report.max_penetration);
+                row.penetration = report.max_penetration;
                 set_lengths();
                 if (++accepted_in_a_row % 20 == 0)
                   h_cap = std::min(common.time_parameters.time_step, h_cap / 0.75);
@@ -314,12 +315,13 @@ namespace softgrain
                        << ", wall force imbalance " << imbalance << ", box size change "
                        << moved / mean_diameter << " d (box " << width() / mean_diameter
                        << " x " << height() / mean_diameter << " d), kinetic energy "
-                       << report.kinetic_energy << ", penetration "
-                       << report.max_penetration / mean_diameter << " d, contacts "
-                       << report.active_contacts << "/" << report.candidates
-                       << "; seconds so far: assembly " << row.assembly_seconds
-                       << ", factorisation " << row.factorization_seconds
-                       << ", condensation " << row.condensation_seconds << ", detection "
+                       << report.kinetic_energy << ", min det F " << report.min_J
+                       << ", penetration " << report.max_penetration / mean_diameter
+                       << " d, contacts " << report.active_contacts << "/"
+                       << report.candidates << "; seconds so far: assembly "
+                       << row.assembly_seconds << ", factorisation "
+                       << row.factorization_seconds << ", condensation "
+                       << row.condensation_seconds << ", detection "
                        << row.detection_seconds << ", contact " << row.contact_seconds
                        << ", nlgs sweeps " << row.nlgs_iterations << std::endl;
               }
@@ -380,6 +382,7 @@ namespace softgrain
         row.granular.pressure /= E;
         row.granular.sigma_l /= E;
         row.max_penetration /= d_min;
+        row.penetration /= d_min;
         row.seconds = level_timer.wall_time();
         levels.push_back(row);
 
@@ -495,6 +498,7 @@ namespace softgrain
                       "sigma_l",
                       "eps_l",
                       "max_penetration",
+                      "penetration",
                       "area_change",
                       "newton_iterations",
                       "nlgs_iterations",
@@ -531,6 +535,7 @@ namespace softgrain
         table.set("sigma_l", row.granular.sigma_l);
         table.set("eps_l", row.granular.eps_l);
         table.set("max_penetration", row.max_penetration);
+        table.set("penetration", row.penetration);
         table.set("area_change", row.max_area_change);
         table.set("newton_iterations", row.newton_iterations);
         table.set("nlgs_iterations", row.nlgs_iterations);

@@ -435,28 +435,54 @@ namespace softgrain
           const double trusted = std::max(alert, 0.1 * length_scale);
           if (p.gap <= -trusted && too_deep)
             *too_deep = std::max(*too_deep, -p.gap);
-          if ((!must && p.gap >= reach) || p.gap <= -trusted)
-            continue;
-          Tensor<1, 2> v_rel = states[i]->node_velocity(a);
-          for (unsigned int k = 0; k < n_master; ++k)
-            v_rel -= p.weights[k] * states[j]->node_velocity(master[k]);
-          if (!must && p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
-            continue;
-          Candidate c;
-          c.contact.body    = i;
-          c.contact.node    = a;
-          c.contact.wall    = -1;
-          c.contact.other   = j;
-          c.contact.segment = p.segment;
-          c.contact.xi      = p.xi;
-          c.contact.normal  = p.normal;
-          c.mu              = body_contact_settings.friction;
-          c.n_terms         = 1 + n_master;
-          c.terms[0]        = {i, a, 1.0};
-          for (unsigned int k = 0; k < n_master; ++k)
-            c.terms[1 + k] = {j, master[k], -p.weights[k]};
-          c.gap0 = p.gap + h * (1 - theta) * (p.normal * v_rel);
-          candidates.push_back(c);
+          const auto add = [&](const BodyContact::SplineProjection &p,
+                               const unsigned int                  *master,
+                               const unsigned int                   n_master) {
+            if ((!must && p.gap >= reach) || p.gap <= -trusted)
+              return;
+            Tensor<1, 2> v_rel = states[i]->node_velocity(a);
+            for (unsigned int k = 0; k < n_master; ++k)
+              v_rel -= p.weights[k] * states[j]->node_velocity(master[k]);
+            if (!must && p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
+              return;
+            Candidate c;
+            c.contact.body    = i;
+            c.contact.node    = a;
+            c.contact.wall    = -1;
+            c.contact.other   = j;
+            c.contact.segment = p.segment;
+            c.contact.xi      = p.xi;
+            c.contact.normal  = p.normal;
+            c.mu              = body_contact_settings.friction;
+            c.n_terms         = 1 + n_master;
+            c.terms[0]        = {i, a, 1.0};
+            for (unsigned int k = 0; k < n_master; ++k)
+              c.terms[1 + k] = {j, master[k], -p.weights[k]};
+            c.gap0 = p.gap + h * (1 - theta) * (p.normal * v_rel);
+            candidates.push_back(c);
+          };
+          add(p, master, n_master);
+          // at a reflex vertex of the polygon (a notch, typically pressed in by this
+          // very node) the node must stay outside both segments: with the nearer one
+          // alone it slid along that line into the other (0.1 d inside in one step at
+          // P/E = 0.5)
+          if (!body_contact_settings.spline_surface)
+            {
+              const unsigned int vertex = p.xi < 0.5 ? p.segment : (p.segment + 1) % n_j;
+              if (BodyContact::is_reflex_vertex(polygons[j], vertex))
+                {
+                  const unsigned int other_segment =
+                      p.xi < 0.5 ? (p.segment + n_j - 1) % n_j : vertex;
+                  BodyContact::SplineProjection q;
+                  static_cast<BodyContact::Projection &>(q) =
+                      BodyContact::project_on_segment(x, polygons[j], other_segment);
+                  const unsigned int other_master[2] = {other_segment,
+                                                        (other_segment + 1) % n_j};
+                  q.weights[0]                       = 1 - q.xi;
+                  q.weights[1]                       = q.xi;
+                  add(q, other_master, 2);
+                }
+            }
         }
     };
     for (const auto &[i, j] : overlapping_pairs(boxes, reach))
@@ -501,11 +527,12 @@ namespace softgrain
       warm_start = warm_start0;
       active     = active0;
     };
-    std::set<ForcedKey> forced;
-    StepReport          discarded; // the time of repeated attempts counts too
+    std::set<ForcedKey>    forced;
+    std::vector<Candidate> relinearised;
+    StepReport             discarded; // the time of repeated attempts counts too
     for (unsigned int repeat = 0;; ++repeat)
       {
-        StepReport report = attempt(h, forced);
+        StepReport report = attempt(h, forced, relinearised);
         report.repeats    = repeat;
         report.add_work(discarded);
         if (!report.converged)
@@ -527,6 +554,15 @@ namespace softgrain
                              " body sizes inside another body";
             return report;
           }
+        // the penetration with the end state's own geometry (the contacts' end gaps
+        // above use the geometry of the detection, which the step moved)
+        double body_penetration = 0;
+        for (const auto &c : at_end)
+          {
+            report.max_penetration = std::max(report.max_penetration, -c.gap0);
+            if (c.contact.wall < 0)
+              body_penetration = std::max(body_penetration, -c.gap0);
+          }
         if (repeat == 3)
           return report;
         for (const auto &c : at_end)
@@ -540,15 +576,42 @@ namespace softgrain
               if (was_candidate.count(k) == 0)
                 forced.insert(k);
             }
-        if (forced.size() == n_forced)
+        // the contact geometry (segment, normal, weights) is that of the start of the
+        // step; where a node slid past a vertex of its master polygon or the master
+        // turned, the end state penetrates although the linearised gap is closed, and
+        // the next step would push the node out at -gap / h (energy from nowhere: the
+        // violent episodes of frictionless packings at P/E >= 0.3). Such a step is
+        // repeated with the contacts linearised at its end state x1:
+        //   g(x) ~ g(x1) + n1 . (x - x1), x - x1 = h theta (v_rel - v1_rel),
+        // kept beside the start's (a node at a reflex vertex needs both segments)
+        if (body_penetration <= tolerance && forced.size() == n_forced)
           return report;
+        for (auto c : at_end)
+          if (c.contact.wall < 0)
+            {
+              Tensor<1, 2> v_rel;
+              for (unsigned int k = 0; k < c.n_terms; ++k)
+                v_rel += c.terms[k].coefficient *
+                         states[c.terms[k].body]->node_velocity(c.terms[k].node);
+              c.gap0 -= h * settings.theta * (c.contact.normal * v_rel);
+              const auto same = std::find_if(
+                  relinearised.begin(), relinearised.end(), [&](const Candidate &r) {
+                    return key(r.contact) == key(c.contact);
+                  });
+              if (same != relinearised.end())
+                *same = c;
+              else
+                relinearised.push_back(c);
+            }
         discarded = report; // includes the earlier attempts
         undo_step();
       }
   }
 
   MoreauJeanIntegrator::StepReport
-  MoreauJeanIntegrator::attempt(const double h, const std::set<ForcedKey> &forced)
+  MoreauJeanIntegrator::attempt(const double                  h,
+                                const std::set<ForcedKey>    &forced,
+                                const std::vector<Candidate> &relinearised)
   {
     StepReport         report;
     const double       theta      = settings.theta;
@@ -558,6 +621,20 @@ namespace softgrain
 
     dealii::Timer detection_timer;
     auto          candidates = detect(h, forced);
+    if (!relinearised.empty())
+      {
+        std::map<WarmStartKey, unsigned int> index;
+        for (unsigned int c = 0; c < candidates.size(); ++c)
+          index[key(candidates[c].contact)] = c;
+        for (const auto &c : relinearised)
+          {
+            const auto it = index.find(key(c.contact));
+            if (it != index.end())
+              candidates[it->second] = c;
+            else
+              candidates.push_back(c);
+          }
+      }
     last_candidates.clear();
     for (const auto &c : candidates)
       last_candidates.push_back(c.contact);
@@ -669,8 +746,9 @@ namespace softgrain
           settings.rotation_load_stiffness ? &s.internal_force : nullptr);
       if (!status.admissible)
         {
-          s.ok      = false;
-          s.failure = "J <= 0 in a body";
+          s.ok = false;
+          s.failure =
+              std::string(status.inadmissible) + " in a body (assembly at the iterate)";
           return;
         }
       s.min_J = status.min_J;
@@ -896,43 +974,66 @@ namespace softgrain
             unsigned int lcp_size = 0;
             for (unsigned int c = 0; c < nc; ++c)
               lcp_size += problem.mu(c) > 0 ? 4 : 1;
-            if (contact.method == "lemke" ||
-                (contact.method == "auto" && lcp_size <= contact.lemke_max_contacts))
+            // the direct methods on @p p (W, or W regularised); the error is always
+            // that of the problem itself, and a better iterate than r is kept as the
+            // NLGS's warm start
+            const auto solve_directly = [&](const FrictionContactProblem &p) {
+              if (contact.method == "lemke" ||
+                  (contact.method == "auto" && lcp_size <= contact.lemke_max_contacts))
+                {
+                  Eigen::VectorXd r_lemke, u_lemke;
+                  if (solve_contact_lemke(p, r_lemke, u_lemke))
+                    {
+                      u_local              = p.velocity(r_lemke);
+                      const double error   = natural_map_error(p, r_lemke, u_local);
+                      contact_result.error = error;
+                      if (error <= contact.tolerance)
+                        {
+                          r                        = r_lemke;
+                          contact_result.converged = true;
+                          return true;
+                        }
+                      if (error < natural_map_error(p, r, p.velocity(r)))
+                        r = r_lemke;
+                    }
+                }
+              // frictionless sets beyond Lemke's size, or where its pivoting failed:
+              // the primal-dual active set method
+              if (contact.method == "auto" && (problem.mu.array() == 0).all())
+                {
+                  Eigen::VectorXd r_set = r, u_set;
+                  const auto      set_result =
+                      ActiveSetSolver::solve(p, r_set, u_set, contact.tolerance);
+                  report.active_set_iterations += set_result.iterations;
+                  const double error = natural_map_error(p, r_set, p.velocity(r_set));
+                  if (set_result.converged && error <= contact.tolerance)
+                    {
+                      r                        = r_set;
+                      contact_result.converged = true;
+                      contact_result.error     = error;
+                      return true;
+                    }
+                  if (error < natural_map_error(p, r, p.velocity(r)))
+                    r = r_set;
+                }
+              return false;
+            };
+            // two passes make rows of W nearly dependent where a node sits in a notch
+            // (held by both segments of the reflex vertex, while the vertex node is
+            // held by the node's own segments); Lemke's pivoting then runs to its
+            // limit without a solution, and the active set's factorisation fails, so
+            // the direct methods solve W + eps I (a contact compliance eps W_mean,
+            // 'Regularisation'); the NLGS fallback solves W itself
+            if (contact.regularisation > 0 && contact.method != "nlgs")
               {
-                Eigen::VectorXd r_lemke;
-                if (solve_contact_lemke(problem, r_lemke, u_local))
-                  {
-                    contact_result.error = natural_map_error(problem, r_lemke, u_local);
-                    if (contact_result.error <= contact.tolerance)
-                      {
-                        r                        = r_lemke;
-                        contact_result.converged = true;
-                        solved                   = true;
-                      }
-                    else if (contact_result.error <
-                             natural_map_error(problem, r, problem.velocity(r)))
-                      r = r_lemke; // a better warm start for the NLGS
-                  }
+                FrictionContactProblem regularised = problem;
+                const double shift = contact.regularisation * problem.W.diagonal().mean();
+                for (unsigned int i = 0; i < 2 * nc; ++i)
+                  regularised.W.coeffRef(i, i) += shift;
+                solved = solve_directly(regularised);
               }
-            // frictionless sets beyond Lemke's size: the primal-dual active set method
-            if (!solved && contact.method == "auto" &&
-                lcp_size > contact.lemke_max_contacts && (problem.mu.array() == 0).all())
-              {
-                Eigen::VectorXd r_set = r, u_set;
-                const auto      set_result =
-                    ActiveSetSolver::solve(problem, r_set, u_set, contact.tolerance);
-                report.active_set_iterations += set_result.iterations;
-                if (set_result.converged)
-                  {
-                    r                        = r_set;
-                    contact_result.converged = true;
-                    contact_result.error     = set_result.error;
-                    solved                   = true;
-                  }
-                else if (set_result.error <
-                         natural_map_error(problem, r, problem.velocity(r)))
-                  r = r_set; // a better warm start for the NLGS
-              }
+            else
+              solved = solve_directly(problem);
             if (!solved && contact.method != "lemke")
               contact_result = nlgs.solve(problem, r, u_local);
             report.nlgs_iterations += contact_result.iterations;

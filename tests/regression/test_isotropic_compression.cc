@@ -70,27 +70,59 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  /// The checks at every equilibrium level: the measured wall pressure is the applied
+  /// one (equilibrium criterion 1e-3), the granular pressure agrees with it, areas are
+  /// kept, no penetration deeper than 1 % of d_min at equilibrium (and not deeper than
+  /// @p transient_penetration over all steps of the level: the first steps after a
+  /// pressure increase move the walls furthest), phi grows with P.
+  void
+  expect_equilibrium_checks(
+      const std::vector<IsotropicCompressionScene::LevelResult> &levels,
+      const double                                               transient_penetration)
+  {
+    for (std::size_t l = 0; l < levels.size(); ++l)
+      {
+        const auto &row = levels[l];
+        SCOPED_TRACE("level " + std::to_string(l + 1));
+        EXPECT_NEAR(row.P_over_E, row.applied_P_over_E, 2e-3 * row.applied_P_over_E);
+        EXPECT_NEAR(row.granular.pressure, row.P_over_E, 0.02 * row.P_over_E);
+        EXPECT_LT(row.max_area_change, 5e-3);
+        EXPECT_LT(row.penetration, 1e-2); // over d_min
+        EXPECT_LT(row.max_penetration, transient_penetration);
+        EXPECT_GT(row.granular.pairs, 0u);
+        if (l > 0)
+          {
+            EXPECT_GT(row.phi, levels[l - 1].phi);
+          }
+      }
+  }
+} // namespace
+
 TEST(IsotropicCompression, WallAndGranularPressureAgreeAreasKeptNoPenetration)
 {
   const auto levels = compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15", 0);
   ASSERT_EQ(levels.size(), 5u);
-  for (std::size_t l = 0; l < levels.size(); ++l)
-    {
-      const auto &row = levels[l];
-      SCOPED_TRACE("level " + std::to_string(l + 1));
-      // the measured wall pressure is the applied one (equilibrium criterion 1e-3)
-      EXPECT_NEAR(row.P_over_E, row.applied_P_over_E, 2e-3 * row.applied_P_over_E);
-      EXPECT_NEAR(row.granular.pressure, row.P_over_E, 0.02 * row.P_over_E);
-      EXPECT_LT(row.max_area_change, 5e-3);
-      EXPECT_LT(row.max_penetration, 1e-2); // over d_min
-      EXPECT_GT(row.granular.pairs, 0u);
-      if (l > 0)
-        {
-          EXPECT_GT(row.phi, levels[l - 1].phi);
-        }
-    }
+  expect_equilibrium_checks(levels, 1e-2);
   // the compression did something: phi grew by more than the contact deformation alone
   EXPECT_GT(levels.back().phi, levels.front().phi + 0.01);
+}
+
+// Frictionless to P/E = 0.5 (phi ~ 0.975): the levels where the packings used to stall.
+// The contact geometry of a step is that of its start; a node that slid past a vertex
+// ended inside its master, and the next step pushed it out at -gap / h. The step is
+// now repeated with the contacts linearised at its end state, and a node in a notch
+// (reflex vertex) is held by both segments; the penetration is measured with the end
+// state's own geometry. Over all steps a looser bound, which would still catch bodies
+// passing through each other.
+TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
+{
+  const auto levels = compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3, 0.5", 0);
+  ASSERT_EQ(levels.size(), 7u);
+  expect_equilibrium_checks(levels, 5e-2);
+  EXPECT_GT(levels.back().phi, 0.96);
+  EXPECT_LT(levels.back().phi, 1.0);
 }
 
 TEST(IsotropicCompression, OneAndTwoThreadsGiveTheSameStatistics)

@@ -65,9 +65,11 @@ namespace softgrain
   /// quadrature point and, for three-field, projected dilatation > 0) and the range of J.
   struct AssemblyStatus
   {
-    bool   admissible = true;
-    double min_J      = 1.0;
-    double max_J      = 1.0;
+    bool admissible = true;
+    /// why not admissible: "det F <= 0" or "J~ <= 0" (three-field dilatation)
+    const char *inadmissible = "";
+    double      min_J        = 1.0;
+    double      max_J        = 1.0;
     /// sum over DoFs of (sum_q (|P| + kappa) |grad N| JxW)^2, square-rooted: the size
     /// of the terms whose cancellation forms the residual, for its round-off floor
     double force_scale = 0.0;

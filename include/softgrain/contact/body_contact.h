@@ -42,6 +42,19 @@ namespace softgrain
     Projection
     project_on_polygon(const Point<2> &x, const std::vector<Point<2>> &polygon);
 
+    /// Closest point of segment @p s of the polygon to @p x; the gap is measured to
+    /// the segment's line (signed, negative inside).
+    Projection
+    project_on_segment(const Point<2>              &x,
+                       const std::vector<Point<2>> &polygon,
+                       unsigned int                 s);
+
+    /// Whether vertex @p v of the counter-clockwise polygon is reflex (the body is
+    /// concave there): a node in the notch must stay outside both segments' lines,
+    /// so one linearised segment lets it slide into the other.
+    bool
+    is_reflex_vertex(const std::vector<Point<2>> &polygon, unsigned int v);
+
     /// Closest point on the closed C1 Catmull-Rom spline through the polygon's
     /// vertices: on segment s, p(xi) = sum_k weights[k] vertex[s - 1 + k], k = 0..3.
     /// Its normal is continuous from segment to segment and is the gradient of the gap

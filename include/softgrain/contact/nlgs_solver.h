@@ -25,6 +25,9 @@ namespace softgrain
       /// 'Lemke maximum contacts' contacts, NLGS beyond and as fallback)
       std::string  method             = "auto";
       unsigned int lemke_max_contacts = 300;
+      /// compliance added to W's diagonal in time steps, relative to its mean
+      /// diagonal entry (nearly dependent two-pass rows at notches) [-]
+      double regularisation = 1e-10;
 
       /// subsection "Contact solver"
       static void

@@ -35,9 +35,12 @@ namespace softgrain
       double        phi             = 0; ///< polygon areas / box area
       double        phi_fe          = 0; ///< finite-element areas / box area
       double        max_area_change = 0, max_penetration = 0; ///< penetration over d_min
-      unsigned int  node_contacts = 0, newton_iterations = 0, nlgs_iterations = 0;
-      unsigned int  steps = 0, cuts = 0, mass_shifts = 0;
-      double        nlgs_error = 0, seconds = 0;
+      /// at the equilibrium state (the level's last step), over d_min; max_penetration
+      /// is over all steps of the level, the transients after a pressure increase too
+      double       penetration   = 0;
+      unsigned int node_contacts = 0, newton_iterations = 0, nlgs_iterations = 0;
+      unsigned int steps = 0, cuts = 0, mass_shifts = 0;
+      double       nlgs_error = 0, seconds = 0;
       double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
              detection_seconds = 0, contact_seconds = 0;
     };

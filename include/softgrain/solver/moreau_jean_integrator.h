@@ -190,9 +190,14 @@ namespace softgrain
     detect(double                     h,
            const std::set<ForcedKey> &forced   = {},
            double                    *too_deep = nullptr) const;
-    /// The step proper; step() repeats it with missed nodes forced into detection.
+    /// The step proper; step() repeats it with missed nodes forced into detection and
+    /// with the node-to-segment contacts @p relinearised at the end state of the
+    /// previous attempt (added to, or replacing those of the same key in, the
+    /// detection at the start).
     StepReport
-    attempt(double h, const std::set<ForcedKey> &forced);
+    attempt(double                        h,
+            const std::set<ForcedKey>    &forced,
+            const std::vector<Candidate> &relinearised);
     static WarmStartKey
     key(const Contact &c);
 
