@@ -326,6 +326,25 @@ namespace softgrain
     return {c.body, c.node, c.wall, c.wall < 0 ? c.other * 100000 + c.segment : 0};
   }
 
+  void
+  MoreauJeanIntegrator::merge_by_key(std::vector<Candidate>       &into,
+                                     const std::vector<Candidate> &from)
+  {
+    if (from.empty())
+      return;
+    std::map<WarmStartKey, std::size_t> index;
+    for (std::size_t c = 0; c < into.size(); ++c)
+      index[key(into[c].contact)] = c;
+    for (const auto &c : from)
+      {
+        const auto [it, added] = index.emplace(key(c.contact), into.size());
+        if (added)
+          into.push_back(c);
+        else
+          into[it->second] = c;
+      }
+  }
+
   std::vector<MoreauJeanIntegrator::Candidate>
   MoreauJeanIntegrator::detect(const double               h,
                                const std::set<ForcedKey> &forced,
@@ -586,6 +605,7 @@ namespace softgrain
         // kept beside the start's (a node at a reflex vertex needs both segments)
         if (body_penetration <= tolerance && forced.size() == n_forced)
           return report;
+        std::vector<Candidate> at_end_linearised;
         for (auto c : at_end)
           if (c.contact.wall < 0)
             {
@@ -594,15 +614,9 @@ namespace softgrain
                 v_rel += c.terms[k].coefficient *
                          states[c.terms[k].body]->node_velocity(c.terms[k].node);
               c.gap0 -= h * settings.theta * (c.contact.normal * v_rel);
-              const auto same = std::find_if(
-                  relinearised.begin(), relinearised.end(), [&](const Candidate &r) {
-                    return key(r.contact) == key(c.contact);
-                  });
-              if (same != relinearised.end())
-                *same = c;
-              else
-                relinearised.push_back(c);
+              at_end_linearised.push_back(c);
             }
+        merge_by_key(relinearised, at_end_linearised);
         discarded = report; // includes the earlier attempts
         undo_step();
       }
@@ -621,20 +635,7 @@ namespace softgrain
 
     dealii::Timer detection_timer;
     auto          candidates = detect(h, forced);
-    if (!relinearised.empty())
-      {
-        std::map<WarmStartKey, unsigned int> index;
-        for (unsigned int c = 0; c < candidates.size(); ++c)
-          index[key(candidates[c].contact)] = c;
-        for (const auto &c : relinearised)
-          {
-            const auto it = index.find(key(c.contact));
-            if (it != index.end())
-              candidates[it->second] = c;
-            else
-              candidates.push_back(c);
-          }
-      }
+    merge_by_key(candidates, relinearised);
     last_candidates.clear();
     for (const auto &c : candidates)
       last_candidates.push_back(c.contact);
@@ -974,17 +975,15 @@ namespace softgrain
             unsigned int lcp_size = 0;
             for (unsigned int c = 0; c < nc; ++c)
               lcp_size += problem.mu(c) > 0 ? 4 : 1;
-            // the direct methods on @p p (W, or W regularised); the error is always
-            // that of the problem itself, and a better iterate than r is kept as the
-            // NLGS's warm start
+            // the direct methods on @p p (W, or W regularised), the error measured on
+            // p; a better iterate than r is kept as the NLGS's warm start
             const auto solve_directly = [&](const FrictionContactProblem &p) {
               if (contact.method == "lemke" ||
                   (contact.method == "auto" && lcp_size <= contact.lemke_max_contacts))
                 {
-                  Eigen::VectorXd r_lemke, u_lemke;
-                  if (solve_contact_lemke(p, r_lemke, u_lemke))
+                  Eigen::VectorXd r_lemke;
+                  if (solve_contact_lemke(p, r_lemke, u_local))
                     {
-                      u_local              = p.velocity(r_lemke);
                       const double error   = natural_map_error(p, r_lemke, u_local);
                       contact_result.error = error;
                       if (error <= contact.tolerance)
@@ -1005,7 +1004,7 @@ namespace softgrain
                   const auto      set_result =
                       ActiveSetSolver::solve(p, r_set, u_set, contact.tolerance);
                   report.active_set_iterations += set_result.iterations;
-                  const double error = natural_map_error(p, r_set, p.velocity(r_set));
+                  const double error = set_result.error; // on p, at r_set
                   if (set_result.converged && error <= contact.tolerance)
                     {
                       r                        = r_set;

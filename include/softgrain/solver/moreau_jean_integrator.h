@@ -200,6 +200,10 @@ namespace softgrain
             const std::vector<Candidate> &relinearised);
     static WarmStartKey
     key(const Contact &c);
+    /// Each candidate of @p from replaces the one of the same key in @p into, or is
+    /// appended.
+    static void
+    merge_by_key(std::vector<Candidate> &into, const std::vector<Candidate> &from);
 
     std::vector<std::unique_ptr<BodyState>> states;
     std::vector<RigidWall>                 &walls;
