@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace softgrain
@@ -64,101 +66,208 @@ namespace softgrain
       }
     Eigen::VectorXd un = N_times(rn) + q;
 
+    // r_A solving N_AA r_A = -q_A on the contacts with @p active set (others zero);
+    // false where N_AA is not numerically positive definite
+    const auto solve_on = [&](const std::vector<char> &active, Eigen::VectorXd &x) {
+      std::vector<int> index(nc, -1), members;
+      for (unsigned int i = 0; i < nc; ++i)
+        if (active[i])
+          {
+            index[i] = members.size();
+            members.push_back(i);
+          }
+      x.setZero(nc);
+      if (members.empty())
+        return true;
+      const long                          m = members.size();
+      std::vector<Eigen::Triplet<double>> block;
+      for (const unsigned int i : members)
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(S, i); it;
+             ++it)
+          if (index[it.col()] >= 0)
+            block.emplace_back(index[i], index[it.col()], it.value());
+      // U: one column per wall with active contacts, C = diag(c_w)
+      std::vector<double> c;
+      Eigen::MatrixXd     U = Eigen::MatrixXd::Zero(m, walls.size());
+      for (const auto &term : walls)
+        {
+          bool any = false;
+          for (const unsigned int i : term.contacts)
+            if (index[i] >= 0)
+              {
+                U(index[i], c.size()) = 1;
+                any                   = true;
+              }
+          if (any)
+            c.push_back(term.coefficient);
+        }
+      U.conservativeResize(m, c.size());
+      Eigen::SparseMatrix<double> SAA(m, m);
+      SAA.setFromTriplets(block.begin(), block.end());
+      Eigen::VectorXd rhs(m);
+      for (long a = 0; a < m; ++a)
+        rhs(a) = -q(members[a]);
+      Eigen::VectorXd                                    rA;
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(SAA);
+      if (cholesky.info() == Eigen::Success && (cholesky.vectorD().array() > 0).all())
+        {
+          // (S + U C U^T)^-1 b = S^-1 b - S^-1 U (C^-1 + U^T S^-1 U)^-1 U^T S^-1 b;
+          // S + U C U^T is then positive definite too (C > 0)
+          const Eigen::VectorXd y = cholesky.solve(rhs);
+          rA                      = y;
+          if (!c.empty())
+            {
+              const Eigen::MatrixXd Z       = cholesky.solve(U);
+              Eigen::MatrixXd       capital = U.transpose() * Z;
+              for (std::size_t w = 0; w < c.size(); ++w)
+                capital(w, w) += 1.0 / c[w];
+              rA -= Z * capital.ldlt().solve(U.transpose() * y);
+            }
+        }
+      else
+        {
+          // S_AA singular (dependent constraints that only the walls' terms tie): the
+          // block written out, as the definition
+          Eigen::SparseMatrix<double> UCU(m, m);
+          if (!c.empty())
+            {
+              Eigen::MatrixXd dense =
+                  U * Eigen::VectorXd::Map(c.data(), c.size()).asDiagonal() *
+                  U.transpose();
+              UCU = dense.sparseView();
+            }
+          const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
+          Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
+          if (full.info() != Eigen::Success || (full.vectorD().array() <= 0).any())
+            return false;
+          rA = full.solve(rhs);
+        }
+      for (long a = 0; a < m; ++a)
+        x(members[a]) = rA(a);
+      return true;
+    };
+    const auto error_of = [&](const Eigen::VectorXd &x) {
+      Eigen::VectorXd full_r = Eigen::VectorXd::Zero(2 * nc);
+      for (unsigned int i = 0; i < nc; ++i)
+        full_r(2 * i) = std::max(x(i), 0.0);
+      return natural_map_error(problem, full_r, problem.velocity(full_r));
+    };
+
+    // 1. primal-dual active set: fast (a few iterations from a warm start), but
+    // without a guarantee where N is not an M-matrix: the set can cycle
     std::vector<char> active(nc), previous;
     for (unsigned int i = 0; i < nc; ++i)
       active[i] = diagonal(i) > 0 && rn(i) - un(i) / diagonal(i) > 0;
+    bool            pdas_converged = false;
+    Eigen::VectorXd best           = rn.cwiseMax(0.0);
+    double          best_error     = error_of(best);
     for (unsigned int k = 1; k <= max_iterations; ++k)
       {
         result.iterations = k;
-        // N_AA r_A = -q_A, r_I = 0
-        std::vector<int> index(nc, -1), members;
-        for (unsigned int i = 0; i < nc; ++i)
-          if (active[i])
-            {
-              index[i] = members.size();
-              members.push_back(i);
-            }
-        rn.setZero();
-        if (!members.empty())
-          {
-            const long                          m = members.size();
-            std::vector<Eigen::Triplet<double>> block;
-            for (const unsigned int i : members)
-              for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(S, i);
-                   it;
-                   ++it)
-                if (index[it.col()] >= 0)
-                  block.emplace_back(index[i], index[it.col()], it.value());
-            // U: one column per wall with active contacts, C = diag(c_w)
-            std::vector<double> c;
-            Eigen::MatrixXd     U = Eigen::MatrixXd::Zero(m, walls.size());
-            for (const auto &term : walls)
-              {
-                bool any = false;
-                for (const unsigned int i : term.contacts)
-                  if (index[i] >= 0)
-                    {
-                      U(index[i], c.size()) = 1;
-                      any                   = true;
-                    }
-                if (any)
-                  c.push_back(term.coefficient);
-              }
-            U.conservativeResize(m, c.size());
-            Eigen::SparseMatrix<double> SAA(m, m);
-            SAA.setFromTriplets(block.begin(), block.end());
-            Eigen::VectorXd rhs(m);
-            for (long a = 0; a < m; ++a)
-              rhs(a) = -q(members[a]);
-            Eigen::VectorXd                                    rA;
-            Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(SAA);
-            if (cholesky.info() == Eigen::Success &&
-                (cholesky.vectorD().array() > 0).all())
-              {
-                // (S + U C U^T)^-1 b = S^-1 b - S^-1 U (C^-1 + U^T S^-1 U)^-1 U^T S^-1 b;
-                // S + U C U^T is then positive definite too (C > 0)
-                const Eigen::VectorXd y = cholesky.solve(rhs);
-                rA                      = y;
-                if (!c.empty())
-                  {
-                    const Eigen::MatrixXd Z       = cholesky.solve(U);
-                    Eigen::MatrixXd       capital = U.transpose() * Z;
-                    for (std::size_t w = 0; w < c.size(); ++w)
-                      capital(w, w) += 1.0 / c[w];
-                    rA -= Z * capital.ldlt().solve(U.transpose() * y);
-                  }
-              }
-            else
-              {
-                // S_AA singular (dependent constraints that only the walls' terms
-                // tie): the block written out, as the definition
-                Eigen::SparseMatrix<double> UCU(m, m);
-                if (!c.empty())
-                  {
-                    Eigen::MatrixXd dense =
-                        U * Eigen::VectorXd::Map(c.data(), c.size()).asDiagonal() *
-                        U.transpose();
-                    UCU = dense.sparseView();
-                  }
-                const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
-                Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
-                if (full.info() != Eigen::Success || (full.vectorD().array() <= 0).any())
-                  break;
-                rA = full.solve(rhs);
-              }
-            for (long a = 0; a < m; ++a)
-              rn(members[a]) = rA(a);
-          }
+        if (!solve_on(active, rn))
+          break;
         un       = N_times(rn) + q;
         previous = active;
         for (unsigned int i = 0; i < nc; ++i)
           active[i] = rn(i) - un(i) / diagonal(i) > 0;
         if (active == previous)
           {
-            result.converged = true;
+            pdas_converged = true;
             break;
           }
+        const double error = error_of(rn);
+        if (error < best_error)
+          {
+            best_error = error;
+            best       = rn.cwiseMax(0.0);
+          }
       }
+
+    // 2. where it did not settle (or settled above the tolerance): a primal feasible
+    // active set method from its best iterate (Lawson-Hanson for min 1/2 r^T N r + q^T r,
+    // r >= 0). Every iterate is feasible and minimises the energy on its set, the energy
+    // falls strictly from set to set, so no set comes back and the method ends; it adds
+    // all contacts that approach (u_n < 0) at once and drops, by a step back, those whose
+    // impulse would turn negative
+    if (pdas_converged && error_of(rn) <= tolerance)
+      result.converged = true;
+    else
+      {
+        if (pdas_converged || error_of(rn) < best_error)
+          best = rn.cwiseMax(0.0);
+        rn = best;
+        std::vector<char> set(nc);
+        for (unsigned int i = 0; i < nc; ++i)
+          set[i] = rn(i) > 0;
+        // energy 1/2 r.N r + q.r = 1/2 r.(u + q)
+        const auto energy = [&](const Eigen::VectorXd &x, const Eigen::VectorXd &ux) {
+          return 0.5 * x.dot(ux + q);
+        };
+        double             last_energy = energy(rn, N_times(rn) + q);
+        bool               single      = false; // add only the fastest approaching
+        Eigen::VectorXd    z;
+        const unsigned int most = max_iterations + 4 * nc;
+        for (unsigned int k = 1; k <= most; ++k)
+          {
+            ++result.iterations;
+            ++result.primal_iterations;
+            if (!solve_on(set, z))
+              break;
+            double alpha = 1;
+            for (unsigned int i = 0; i < nc; ++i)
+              if (set[i] && z(i) <= 0)
+                alpha = std::min(alpha, rn(i) > 0 ? rn(i) / (rn(i) - z(i)) : 0.0);
+            if (alpha < 1)
+              {
+                // step back to where the first impulse reaches zero; drop those at zero
+                rn += alpha * (z - rn);
+                const double zero = 1e-14 * rn.lpNorm<Eigen::Infinity>();
+                for (unsigned int i = 0; i < nc; ++i)
+                  if (set[i] && z(i) <= 0 && rn(i) <= zero)
+                    {
+                      set[i] = false;
+                      rn(i)  = 0;
+                    }
+                continue;
+              }
+            rn = z;
+            un = N_times(rn) + q;
+            if (error_of(rn) <= tolerance)
+              {
+                result.converged = true;
+                break;
+              }
+            // a pass that only dropped again what it had added (several contacts
+            // at once can each be useless): add the fastest approaching one alone,
+            // which lowers the energy; if even that does not, it is round-off
+            const double e = energy(rn, un);
+            if (e >= last_energy)
+              {
+                if (single)
+                  break;
+                single = true;
+              }
+            else
+              single = false;
+            last_energy        = e;
+            unsigned int worst = nc;
+            for (unsigned int i = 0; i < nc; ++i)
+              if (!set[i] && un(i) < 0)
+                {
+                  if (worst == nc || un(i) / std::sqrt(diagonal(i)) <
+                                         un(worst) / std::sqrt(diagonal(worst)))
+                    worst = i;
+                  if (!single)
+                    set[i] = true;
+                }
+            if (worst == nc)
+              break; // no contact approaches, but the error is above the tolerance
+            set[worst] = true;
+          }
+      }
+    if (!result.converged)
+      if (error_of(best) < error_of(rn))
+        rn = best;
     r.setZero(2 * nc);
     for (unsigned int i = 0; i < nc; ++i)
       r(2 * i) = std::max(rn(i), 0.0);

@@ -997,7 +997,7 @@ namespace softgrain
                     }
                 }
               // frictionless sets beyond Lemke's size, or where its pivoting failed:
-              // the primal-dual active set method
+              // the active set methods (primal-dual, then primal where it cycles)
               if (contact.method == "auto" && (problem.mu.array() == 0).all())
                 {
                   Eigen::VectorXd r_set = r, u_set;

@@ -333,9 +333,45 @@ TEST(Nlgs, RankOneWallTermsEqualTheDenseDelassus)
     ADD_FAILURE() << "Lemke failed on the split problem";
 }
 
+// A frictionless problem on which the primal-dual active set method cycles from r = 0
+// (found by a search over random SPD problems; N = B B^T + I restricted to the normal
+// rows is not an M-matrix): the primal method it falls back on ends with the exact
+// solution, that of Lemke's method and of the enumeration of all sign patterns.
+TEST(ActiveSet, CyclingPrimalDualSetIsResolvedByThePrimalMethod)
+{
+  Eigen::MatrixXd B(6, 6);
+  B << -4, -3, -3, 0, -3, -5, 1, 3, 4, 0, 5, 5, 3, 0, -1, 5, 6, -7, 2, 8, 5, -1, -3, 0,
+      -8, 3, -6, 2, -1, 2, -4, 5, 1, 2, 9, 1;
+  FrictionContactProblem problem;
+  problem.n_contacts = 3;
+  problem.W          = (B * B.transpose() + Eigen::MatrixXd::Identity(6, 6)).sparseView();
+  problem.q.resize(6);
+  problem.q << -6, -7, 17, 14, -21, 6;
+  problem.mu = Eigen::VectorXd::Zero(3);
+  for (const unsigned int cap : {30u, 1000u})
+    {
+      Eigen::VectorXd r, u;
+      const auto      result = ActiveSetSolver::solve(problem, r, u, 1e-12, cap);
+      // the primal-dual method did not settle even with 1000 iterations: it cycles
+      EXPECT_GT(result.primal_iterations, 0u) << cap;
+      EXPECT_EQ(result.iterations, cap + result.primal_iterations);
+      ASSERT_TRUE(result.converged);
+      EXPECT_LT(result.error, 1e-14);
+      Eigen::VectorXd r_lemke, u_lemke;
+      ASSERT_TRUE(solve_contact_lemke(problem, r_lemke, u_lemke));
+      EXPECT_LT((r - r_lemke).norm(), 1e-12 * r_lemke.norm());
+      // N positive definite: one solution (found once per sign of the zero slip)
+      const auto solutions = enumerate_solutions(problem);
+      ASSERT_FALSE(solutions.empty());
+      for (const Eigen::VectorXd &solution : solutions)
+        EXPECT_LT((r - solution).norm(), 1e-12 * r.norm());
+      EXPECT_GT(r.norm(), 0.0);
+    }
+}
+
 // The frictionless active set method on random SPD problems with wall terms: the exact
 // LCP solution (natural-map error at round-off, the same impulses as Lemke) in a few
-// iterations; with friction it declines.
+// iterations, and the same by the primal method alone; with friction it declines.
 TEST(ActiveSet, FrictionlessProblemsSolvedExactlyAsByLemke)
 {
   std::mt19937                           generator(11);
@@ -369,6 +405,12 @@ TEST(ActiveSet, FrictionlessProblemsSolvedExactlyAsByLemke)
       const auto again = ActiveSetSolver::solve(problem, r, u, 1e-12);
       EXPECT_TRUE(again.converged);
       EXPECT_EQ(again.iterations, 1u);
+      // the primal method alone (max_iterations = 0), from r = 0: the same answer
+      Eigen::VectorXd r_primal, u_primal;
+      const auto primal = ActiveSetSolver::solve(problem, r_primal, u_primal, 1e-12, 0);
+      ASSERT_TRUE(primal.converged) << "trial " << trial;
+      EXPECT_EQ(primal.primal_iterations, primal.iterations);
+      EXPECT_LT((r_primal - r_lemke).norm(), 1e-9 * (1 + r_lemke.norm()));
     }
   EXPECT_LE(most_iterations, 15u);
   // friction: not its problem

@@ -6,28 +6,41 @@
 
 namespace softgrain
 {
-  /// Primal-dual active set method (Hintermueller, Ito, Kunisch) for a frictionless
-  /// problem (all mu = 0), i.e. the LCP u_n = N r_n + q_n >= 0, r_n >= 0, u_n r_n = 0
-  /// with N the normal rows and columns of W and its rank-one wall terms: guess the
+  /// Active set methods for a frictionless problem (all mu = 0), i.e. the LCP
+  /// u_n = N r_n + q_n >= 0, r_n >= 0, u_n r_n = 0 with N the normal rows and columns of
+  /// W and its rank-one wall terms (N symmetric positive definite: the LCP is the
+  /// minimisation of 1/2 r.N r + q.r over r >= 0).
+  ///
+  /// First the primal-dual active set method (Hintermueller, Ito, Kunisch): guess the
   /// contacts that carry an impulse (r_n - u_n / N_ii > 0), solve N_AA r_A = -q_A by a
   /// sparse Cholesky factorisation, repeat until the set does not change. Exact where it
-  /// converges, in a few iterations from a warm start, independently of the conditioning
+  /// settles, in a few iterations from a warm start, independently of the conditioning
   /// that slows Gauss-Seidel (many nodes of one body pair share its rigid-body
-  /// compliance).
+  /// compliance). N is not an M-matrix, so the set can cycle: in a frictionless N_p = 64
+  /// compression it did 300 times in the first 19 pressure levels (from the first on),
+  /// and each time the NLGS had to take over.
+  ///
+  /// Where it has not settled after @p max_iterations, a primal feasible active set
+  /// method (Lawson-Hanson) starts from its best iterate: every iterate is >= 0 and
+  /// minimises the energy on its set, the energy falls from set to set, so it ends in
+  /// finitely many steps.
   class ActiveSetSolver
   {
   public:
     struct Result
     {
-      bool         converged  = false;
-      unsigned int iterations = 0;
-      double       error      = 0; ///< natural-map error of the answer
+      bool         converged         = false;
+      unsigned int iterations        = 0; ///< factorisations of N_AA, both methods
+      unsigned int primal_iterations = 0; ///< of the primal method (0: not needed)
+      double       error             = 0; ///< natural-map error of the answer
     };
 
     /// @p r: warm start on entry (any size), impulses on return; @p u = W r + q.
-    /// Not converged (r then holds the last iterate, clipped to r_n >= 0) if the set
-    /// cycles for @p max_iterations, if N_AA is not positive definite, or if some
-    /// contact has friction.
+    /// Not converged (r then holds the best iterate, r_n >= 0) if some N_AA is not
+    /// numerically positive definite, if the primal method stalls on round-off above
+    /// @p tolerance, or if some contact has friction. @p max_iterations bounds the
+    /// primal-dual method (0: the primal method alone); the primal one gets
+    /// @p max_iterations + 4 n_contacts.
     static Result
     solve(const FrictionContactProblem &problem,
           Eigen::VectorXd              &r,
