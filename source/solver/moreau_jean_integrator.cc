@@ -99,6 +99,15 @@ namespace softgrain
         "Node-wall and node-segment pairs closer than this fraction of the "
         "body size at the start of a step, plus twice the distance their "
         "approach velocity covers in the step, are contact candidates [-].");
+    prm.declare_entry(
+        "Maximum penetration",
+        "5e-3",
+        Patterns::Double(1e-6, 1),
+        "A step whose end state still has a node deeper than this fraction of the "
+        "body size inside another body, after three repeats with the contacts "
+        "linearised at the end state, is rejected, and the scene cuts the time step. "
+        "The linearised gap misses the change of a node sliding along a turning "
+        "segment, which is second order in the step [-].");
     prm.leave_subsection();
   }
 
@@ -119,6 +128,7 @@ namespace softgrain
     rotation_load_stiffness = prm.get_bool("Rotation load stiffness");
     newton_tolerance        = prm.get_double("Newton tolerance");
     alert_distance          = prm.get_double("Alert distance");
+    maximum_penetration     = prm.get_double("Maximum penetration");
     prm.leave_subsection();
     if (min_time_step > time_step)
       throw InputError("Time integration/Minimum time step must not exceed Time step");
@@ -583,7 +593,21 @@ namespace softgrain
               body_penetration = std::max(body_penetration, -c.gap0);
           }
         if (repeat == 3)
-          return report;
+          {
+            // the linearisation did not converge to the end state (in frictionless
+            // packings at P/E > 0.01 a node slid 0.06 d back and forth along its
+            // segment between the repeats, 5e-3 d inside at the end): a smaller
+            // step, whose second-order gap error is a quarter
+            if (body_penetration > settings.maximum_penetration * length_scale)
+              {
+                undo_step();
+                report.converged = false;
+                report.failure   = "the end state penetrates " +
+                                 std::to_string(body_penetration / length_scale) +
+                                 " body sizes after 3 relinearisations";
+              }
+            return report;
+          }
         for (const auto &c : at_end)
           if (c.gap0 < -tolerance)
             {

@@ -52,6 +52,8 @@ namespace softgrain
           true; ///< neutral rigid rotation of compressed bodies
       double newton_tolerance = 1e-10;
       double alert_distance   = 0.05;
+      /// fraction of the body size: the deepest node at the end of an accepted step
+      double maximum_penetration = 5e-3;
 
       /// subsection "Time integration"
       static void
