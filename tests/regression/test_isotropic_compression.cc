@@ -112,15 +112,15 @@ TEST(IsotropicCompression, WallAndGranularPressureAgreeAreasKeptNoPenetration)
 // Frictionless to P/E = 0.5 (phi ~ 0.975): the levels where the packings used to stall.
 // The contact geometry of a step is that of its start; a node that slid past a vertex
 // ended inside its master, and the next step pushed it out at -gap / h. The step is
-// now repeated with the contacts linearised at its end state, and a node in a notch
-// (reflex vertex) is held by both segments; the penetration is measured with the end
-// state's own geometry. Over all steps a looser bound, which would still catch bodies
-// passing through each other.
+// now repeated with the contacts linearised at its end state, a node in a notch
+// (reflex vertex) is held by both segments, and a step whose end state still
+// penetrates is cut; the penetration is measured with the end state's own geometry.
+// The 1 % bound holds over all steps, not only at equilibrium (4.7e-2 before the cut).
 TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
 {
   const auto levels = compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3, 0.5", 0);
   ASSERT_EQ(levels.size(), 7u);
-  expect_equilibrium_checks(levels, 5e-2);
+  expect_equilibrium_checks(levels, 1e-2);
   EXPECT_GT(levels.back().phi, 0.96);
   EXPECT_LT(levels.back().phi, 1.0);
 }
