@@ -257,7 +257,8 @@ namespace softgrain
         ui(0) += problem.mu(i) * std::abs(ui(1));
         sum += (ri - project_on_coulomb_cone(ri - ui, problem.mu(i))).squaredNorm();
       }
-    const double scale = std::max({r.norm(), u.norm(), problem.q.norm()});
+    const double q_norm = problem.q_scale >= 0 ? problem.q_scale : problem.q.norm();
+    const double scale  = std::max({r.norm(), u.norm(), q_norm});
     return std::sqrt(sum) / (scale > 0 ? scale : 1.0);
   }
 } // namespace softgrain

@@ -939,6 +939,7 @@ namespace softgrain
             problem.n_contacts = nc;
             problem.q.setZero(2 * nc);
             problem.mu.resize(nc);
+            double                              q_without_walls = 0;
             std::vector<Eigen::Triplet<double>> triplets;
             for (unsigned int c = 0; c < nc; ++c)
               {
@@ -958,7 +959,11 @@ namespace softgrain
                 problem.q(2 * c)     = n * vf - wall_part + cc.gap0 / step_scale;
                 problem.q(2 * c + 1) = t * vf;
                 problem.mu(c)        = cc.mu;
+                q_without_walls += std::pow(problem.q(2 * c) + wall_part, 2) +
+                                   std::pow(problem.q(2 * c + 1), 2);
               }
+            // the error's scale without the walls' free flight (FrictionContactProblem)
+            problem.q_scale = std::sqrt(q_without_walls);
             // body blocks: sum over terms on the same body of c_k c_l F_a^T C F_b
             for (unsigned int b = 0; b < n_b; ++b)
               {

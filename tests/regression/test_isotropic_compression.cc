@@ -125,6 +125,26 @@ TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
   EXPECT_LT(levels.back().phi, 1.0);
 }
 
+// Friction mu = 0.2 to P/E = 0.3. With walls of mass 0.01 and the contact error measured
+// against ||q||, which the walls' free flight h P L / m dominates, level 6 (P/E = 0.3)
+// took 1060 steps of a box jittering at the NLGS tolerance (the frictional stalls of
+// the N_p = 64 runs); with the error measured against the bodies and walls of a
+// disk's mass (the mu > 0 prm files) it takes 159, and no level after the first more
+// than 200.
+TEST(IsotropicCompression, FrictionalLevelsSettle)
+{
+  const auto levels =
+      compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3",
+               0,
+               std::filesystem::temp_directory_path() / "softgrain_compression",
+               "subsection Body contact\n set Friction coefficient = 0.2\nend\n"
+               "subsection Walls\n set Mass = 1\nend\n"); // as in the mu > 0 prm files
+  ASSERT_EQ(levels.size(), 6u);
+  expect_equilibrium_checks(levels, 1e-2);
+  for (std::size_t l = 1; l < levels.size(); ++l)
+    EXPECT_LT(levels[l].steps, 500u) << "level " << l + 1;
+}
+
 TEST(IsotropicCompression, OneAndTwoThreadsGiveTheSameStatistics)
 {
   const auto directory = std::filesystem::temp_directory_path() / "softgrain_threads";

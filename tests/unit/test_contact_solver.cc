@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 
 using namespace softgrain;
@@ -331,6 +332,72 @@ TEST(Nlgs, RankOneWallTermsEqualTheDenseDelassus)
     EXPECT_LT(natural_map_error(dense, r_lemke, dense.W * r_lemke + dense.q), 1e-10);
   else
     ADD_FAILURE() << "Lemke failed on the split problem";
+}
+
+// A light pressure wall: its free velocity c I (compliance c = h / m, the impulse I = h P
+// L it transmits) is cancelled by its contacts' impulses, and is 1e2-1e3 times any
+// velocity of the solution. Measured against ||q|| the NLGS stops with the wall's
+// velocity off by the tolerance times c I (what made the box of frictional packings
+// jitter by 1e-3 d); against q_scale = ||q|| without it, the wall's velocity is as
+// accurate as the bodies'.
+TEST(Nlgs, LightWallIsSolvedToTheToleranceOfTheBodies)
+{
+  std::mt19937                           generator(5);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const unsigned int                     nc = 12;
+  const std::vector<unsigned int>        on_wall{0, 2, 5, 7, 11};
+  const double                           c = 1e3, I = 1.0;
+  FrictionContactProblem                 problem;
+  problem.n_contacts = nc;
+  problem.W          = random_banded_spd(generator, 2 * nc, 5, 2.0).sparseView();
+  problem.rank_one   = {{c, on_wall}};
+  problem.q.resize(2 * nc);
+  problem.mu.resize(nc);
+  for (unsigned int i = 0; i < nc; ++i)
+    {
+      problem.q(2 * i)     = uniform(generator) - 0.3;
+      problem.q(2 * i + 1) = uniform(generator);
+      problem.mu(i)        = 0.3;
+    }
+  const double q_bodies = problem.q.norm();
+  for (const unsigned int i : on_wall)
+    problem.q(2 * i) -= c * I;
+
+  // the reference: the NLGS to round-off (Lemke's pivoting fails on this scaling; the
+  // error stalls at 5e-11, c times round-off)
+  Eigen::VectorXd r_exact, u_exact;
+  {
+    NlgsSolver::Parameters exact;
+    exact.tolerance          = 1e-10;
+    FrictionContactProblem p = problem;
+    p.q_scale                = q_bodies;
+    exact.max_iterations     = 100000;
+    ASSERT_TRUE(NlgsSolver(exact).solve(p, r_exact, u_exact).converged); // ~1e4 sweeps
+  }
+  const auto wall_impulse = [&](const Eigen::VectorXd &r) {
+    double sum = 0;
+    for (const unsigned int i : on_wall)
+      sum += r(2 * i);
+    return sum;
+  };
+  EXPECT_NEAR(wall_impulse(r_exact), I, 0.1 * I);
+  const double scale = std::max(r_exact.norm(), u_exact.norm());
+
+  NlgsSolver::Parameters parameters;
+  parameters.tolerance = 1e-6;
+  const NlgsSolver solver(parameters);
+  const auto       wall_velocity_error = [&](const FrictionContactProblem &p) {
+    Eigen::VectorXd r, u;
+    EXPECT_TRUE(solver.solve(p, r, u).converged);
+    return c * std::abs(wall_impulse(r) - wall_impulse(r_exact)) / scale;
+  };
+  const double against_q      = wall_velocity_error(problem);
+  problem.q_scale             = q_bodies;
+  const double against_bodies = wall_velocity_error(problem);
+  std::cout << "wall velocity error / solution scale: " << against_q
+            << " (against ||q||), " << against_bodies << " (against q_scale)\n";
+  EXPECT_LT(against_bodies, 10 * parameters.tolerance);
+  EXPECT_GT(against_q, 100 * against_bodies);
 }
 
 // A frictionless problem on which the primal-dual active set method cycles from r = 0

@@ -30,6 +30,12 @@ namespace softgrain
     std::vector<RankOneTerm>                     rank_one;
     Eigen::VectorXd                              q;
     Eigen::VectorXd                              mu;
+    /// The size of q the error is measured against; negative: ||q||. The contact layer
+    /// leaves out the pressure walls' free velocity h P L / m: for a light wall it is
+    /// 1e2-1e3 times any velocity of the solution, and the NLGS stopped with the wall's
+    /// impulse balance off by that factor times the tolerance (a period-4 jitter of
+    /// 1e-3 d of the box at P/E = 0.15, mu = 0.2, which no equilibrium test passed).
+    double q_scale = -1;
 
     /// u = (W + sum of the rank-one terms) r + q
     Eigen::VectorXd
@@ -46,7 +52,8 @@ namespace softgrain
 
   /// The natural-map residual of DESIGN.md (Siconos fc2d with De Saxce's shift):
   /// e_i = r_i - P_K(r_i - (u_i + mu_i |u_t,i| e_n)),
-  /// error = ||e|| / max(||r||, ||u||, ||q||) (absolute when all three vanish).
+  /// error = ||e|| / max(||r||, ||u||, ||q||) (||q|| or q_scale; absolute when all
+  /// three vanish).
   double
   natural_map_error(const FrictionContactProblem &problem,
                     const Eigen::VectorXd        &r,
