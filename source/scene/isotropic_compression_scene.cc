@@ -315,13 +315,15 @@ namespace softgrain
                        << ", wall force imbalance " << imbalance << ", box size change "
                        << moved / mean_diameter << " d (box " << width() / mean_diameter
                        << " x " << height() / mean_diameter << " d), kinetic energy "
-                       << report.kinetic_energy << ", min det F " << report.min_J
+                       << report.kinetic_energy << " (largest "
+                       << report.max_body_kinetic_energy << ", body "
+                       << report.most_kinetic_body << "), min det F " << report.min_J
                        << ", penetration " << report.max_penetration / mean_diameter
-                       << " d, contacts " << report.active_contacts << "/"
-                       << report.candidates << "; seconds so far: assembly "
-                       << row.assembly_seconds << ", factorisation "
-                       << row.factorization_seconds << ", condensation "
-                       << row.condensation_seconds << ", detection "
+                       << " d (body " << report.deepest_body << "), contacts "
+                       << report.active_contacts << "/" << report.candidates
+                       << "; seconds so far: assembly " << row.assembly_seconds
+                       << ", factorisation " << row.factorization_seconds
+                       << ", condensation " << row.condensation_seconds << ", detection "
                        << row.detection_seconds << ", contact " << row.contact_seconds
                        << ", nlgs sweeps " << row.nlgs_iterations << std::endl;
               }

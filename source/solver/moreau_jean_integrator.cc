@@ -1207,7 +1207,11 @@ namespace softgrain
             // x = node - segment point; the normal's origin is the segment
             contact.gap = contact.normal * x;
           }
-        report.max_penetration = std::max(report.max_penetration, -contact.gap);
+        if (-contact.gap > report.max_penetration)
+          {
+            report.max_penetration = -contact.gap;
+            report.deepest_body    = contact.body;
+          }
         if (contact.r(0) > 0)
           {
             ++report.active_contacts;
@@ -1219,11 +1223,20 @@ namespace softgrain
         const BodyState &s = *states[b];
         for (unsigned int a = 0; a < s.boundary.size(); ++a)
           for (unsigned int w = 0; w < n_w; ++w)
-            report.max_penetration =
-                std::max(report.max_penetration, -walls[w].gap(s.position(a)));
+            if (-walls[w].gap(s.position(a)) > report.max_penetration)
+              {
+                report.max_penetration = -walls[w].gap(s.position(a));
+                report.deepest_body    = b;
+              }
         Vector<double> Mv(s.velocity.size());
         s.mass.vmult(Mv, s.velocity);
-        report.kinetic_energy += 0.5 * (s.velocity * Mv);
+        const double energy = 0.5 * (s.velocity * Mv);
+        report.kinetic_energy += energy;
+        if (energy > report.max_body_kinetic_energy)
+          {
+            report.max_body_kinetic_energy = energy;
+            report.most_kinetic_body       = b;
+          }
       }
     return report;
   }

@@ -83,18 +83,23 @@ namespace softgrain
     {
       bool         converged = false;
       std::string  failure;
-      unsigned int newton_iterations     = 0;
-      unsigned int nlgs_iterations       = 0;
-      double       nlgs_error            = 0;
-      unsigned int candidates            = 0;
-      unsigned int active_contacts       = 0;
-      double       max_penetration       = 0; ///< max(-gap) over the contacts [m]
-      double       min_J                 = 1;
-      double       max_J                 = 1;
-      double       kinetic_energy        = 0;
-      unsigned int contact_solves        = 0;
-      unsigned int mass_shifts           = 0; ///< shifted factorisations (all bodies)
-      unsigned int active_set_iterations = 0; ///< of the frictionless active set
+      unsigned int newton_iterations = 0;
+      unsigned int nlgs_iterations   = 0;
+      double       nlgs_error        = 0;
+      unsigned int candidates        = 0;
+      unsigned int active_contacts   = 0;
+      double       max_penetration   = 0; ///< max(-gap) over the contacts [m]
+      unsigned int deepest_body      = 0; ///< the body of that node
+      double       min_J             = 1;
+      double       max_J             = 1;
+      double       kinetic_energy    = 0;
+      /// the largest kinetic energy of one body and that body (a rattler or a
+      /// chattering contact shows here; the sum hides it)
+      double       max_body_kinetic_energy = 0;
+      unsigned int most_kinetic_body       = 0;
+      unsigned int contact_solves          = 0;
+      unsigned int mass_shifts             = 0; ///< shifted factorisations (all bodies)
+      unsigned int active_set_iterations   = 0; ///< of the frictionless active set
       /// repetitions of the step with nodes that were not candidates at its start but
       /// penetrated by its end (a wall or a body moving further than detection foresaw)
       unsigned int repeats = 0;
