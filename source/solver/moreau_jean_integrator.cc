@@ -1223,11 +1223,14 @@ namespace softgrain
         const BodyState &s = *states[b];
         for (unsigned int a = 0; a < s.boundary.size(); ++a)
           for (unsigned int w = 0; w < n_w; ++w)
-            if (-walls[w].gap(s.position(a)) > report.max_penetration)
-              {
-                report.max_penetration = -walls[w].gap(s.position(a));
-                report.deepest_body    = b;
-              }
+            {
+              const double penetration = -walls[w].gap(s.position(a));
+              if (penetration > report.max_penetration)
+                {
+                  report.max_penetration = penetration;
+                  report.deepest_body    = b;
+                }
+            }
         Vector<double> Mv(s.velocity.size());
         s.mass.vmult(Mv, s.velocity);
         const double energy = 0.5 * (s.velocity * Mv);
