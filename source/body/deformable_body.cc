@@ -9,15 +9,14 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/numerics/data_out.h>
-
 #include <deal.II/numerics/data_postprocessor.h>
-#include <limits>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 
 namespace softgrain
 {
@@ -125,6 +124,79 @@ namespace softgrain
     cell_state.reinit(tria.n_active_cells() * 2 * n_pressure_functions);
     condensation_cache.clear();
     condensation_cache_valid = false;
+    build_reference_cells();
+  }
+
+  template <int dim>
+  void
+  DeformableBody<dim>::build_reference_cells()
+  {
+    FEValues<dim>      fe_values(*mapping_q,
+                            fe,
+                            quadrature,
+                            update_gradients | update_JxW_values |
+                                update_quadrature_points);
+    const unsigned int n_u = fe.n_dofs_per_cell(), n_q = quadrature.size();
+    const unsigned int n_p = n_pressure_functions, n_cells = tria.n_active_cells();
+    const unsigned int p_degree = fe_parameters.degree - 1;
+    ReferenceCells    &cache    = reference_cells;
+    cache.n_q                   = n_q;
+    cache.JxW.resize(std::size_t(n_cells) * n_q);
+    cache.shape_grads.resize(std::size_t(n_cells) * n_u * n_q);
+    cache.pressure_basis.resize(std::size_t(n_cells) * n_p * n_q);
+    cache.dof_indices.resize(std::size_t(n_cells) * n_u);
+    std::vector<types::global_dof_index> local_dofs(n_u);
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        const std::size_t c = cell->active_cell_index();
+        for (unsigned int q = 0; q < n_q; ++q)
+          cache.JxW[c * n_q + q] = fe_values.JxW(q);
+        for (unsigned int i = 0; i < n_u; ++i)
+          for (unsigned int q = 0; q < n_q; ++q)
+            cache.shape_grads[(c * n_u + i) * n_q + q] = fe_values.shape_grad(i, q);
+        cell->get_dof_indices(local_dofs);
+        std::copy(
+            local_dofs.begin(), local_dofs.end(), cache.dof_indices.begin() + c * n_u);
+        if (n_p == 0)
+          continue;
+        // pressure shape values N_p(a, q): monomials xi^i eta^j, i + j <= k - 1, in a
+        // basis of P_{k-1} orthonormalised (modified Gram-Schmidt, twice) in the
+        // discrete L2 product of this cell, so no mass matrix is inverted: on
+        // distorted cells the monomial mass matrix has condition numbers that turned
+        // round-off into a residual floor above the Newton tolerance.
+        double          *N_p    = cache.pressure_basis.data() + c * n_p * n_q;
+        const Point<dim> center = cell->center();
+        const double     h      = cell->diameter();
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const Point<dim> x  = fe_values.quadrature_point(q);
+            const double     xi = (x[0] - center[0]) / h, eta = (x[1] - center[1]) / h;
+            unsigned int     a = 0;
+            for (unsigned int total = 0; total <= p_degree; ++total)
+              for (unsigned int j = 0; j <= total; ++j)
+                N_p[(a++) * n_q + q] =
+                    std::pow(xi, double(total - j)) * std::pow(eta, double(j));
+          }
+        for (unsigned int a = 0; a < n_p; ++a)
+          for (unsigned int pass = 0; pass < 2; ++pass)
+            {
+              for (unsigned int b = 0; b < a; ++b)
+                {
+                  double projection = 0;
+                  for (unsigned int q = 0; q < n_q; ++q)
+                    projection += N_p[a * n_q + q] * N_p[b * n_q + q] * fe_values.JxW(q);
+                  for (unsigned int q = 0; q < n_q; ++q)
+                    N_p[a * n_q + q] -= projection * N_p[b * n_q + q];
+                }
+              double norm_sqr = 0;
+              for (unsigned int q = 0; q < n_q; ++q)
+                norm_sqr += N_p[a * n_q + q] * N_p[a * n_q + q] * fe_values.JxW(q);
+              const double inverse_norm = 1.0 / std::sqrt(norm_sqr);
+              for (unsigned int q = 0; q < n_q; ++q)
+                N_p[a * n_q + q] *= inverse_norm;
+            }
+      }
   }
 
   template <int dim>
@@ -170,23 +242,27 @@ namespace softgrain
     const bool need_matrix =
         matrix != nullptr || (rhs != nullptr && constraints.has_inhomogeneities());
 
-    FEValues<dim>     fe_values(*mapping_q,
-                            fe,
-                            quadrature,
-                            update_values | update_gradients | update_JxW_values |
-                                update_quadrature_points);
-    FEFaceValues<dim> fe_face_values(*mapping_q,
-                                     fe,
-                                     face_quadrature,
-                                     update_values | update_JxW_values |
-                                         update_quadrature_points);
+    Assert(reference_cells.JxW.size() ==
+               std::size_t(tria.n_active_cells()) * quadrature.size(),
+           ExcMessage("assemble() before setup()"));
+    // only loads need the mapped quadrature points and the shape values: these objects
+    // are built only for them (their construction cost as much as a small body's
+    // assembly)
+    std::optional<FEValues<dim>> load_values;
+    if (load.body_force != nullptr)
+      load_values.emplace(
+          *mapping_q, fe, quadrature, update_values | update_quadrature_points);
+    std::optional<FEFaceValues<dim>> load_face_values;
+    if (!load.tractions.empty())
+      load_face_values.emplace(*mapping_q,
+                               fe,
+                               face_quadrature,
+                               update_values | update_JxW_values |
+                                   update_quadrature_points);
 
     const unsigned int n_u = fe.n_dofs_per_cell();
     const unsigned int n_p = n_pressure_functions;
-    // pressure shape values N_p(a, q): monomials xi^i eta^j, i + j <= k - 1
-    FullMatrix<double> N_p(n_p, quadrature.size());
-    const unsigned int p_degree = fe_parameters.degree - 1;
-    const unsigned int n_q      = quadrature.size();
+    const unsigned int n_q = quadrature.size();
 
     FullMatrix<double> cell_matrix(n_u, n_u), G(n_u, n_p), H(n_p, n_p), GB(n_u, n_p);
     Vector<double> cell_internal(n_u), cell_scale(n_u), cell_rhs(n_u), b_J(n_p), b_p(n_p),
@@ -216,8 +292,32 @@ namespace softgrain
 
     for (const auto &cell : dofs.active_cell_iterators())
       {
-        fe_values.reinit(cell);
-        fe_values[displacement_field].get_function_gradients(state, grad_u);
+        const std::size_t     cell_index = cell->active_cell_index();
+        const double         *JxW_q      = reference_cells.JxW.data() + cell_index * n_q;
+        const Tensor<1, dim> *shape_grads =
+            reference_cells.shape_grads.data() + cell_index * n_u * n_q;
+        const types::global_dof_index *cell_dofs =
+            reference_cells.dof_indices.data() + cell_index * n_u;
+        // grad u at the quadrature points, summed as FEValues does (shape function
+        // outside, zero values skipped): the same bits as get_function_gradients()
+        for (unsigned int q = 0; q < n_q; ++q)
+          grad_u[q] = 0;
+        for (unsigned int i = 0; i < n_u; ++i)
+          {
+            const double value = state(cell_dofs[i]);
+            if (value == 0.0)
+              continue;
+            const Tensor<1, dim> *grad_i = shape_grads + i * n_q;
+            for (unsigned int q = 0; q < n_q; ++q)
+              grad_u[q][component[i]] += value * grad_i[q];
+          }
+        if (load_values)
+          load_values->reinit(cell);
+        const double *N_p_values =
+            reference_cells.pressure_basis.data() + cell_index * n_p * n_q;
+        const auto N_p = [&](const unsigned int a, const unsigned int q) {
+          return N_p_values[a * n_q + q];
+        };
         for (unsigned int q = 0; q < n_q; ++q)
           {
             F[q] = grad_u[q];
@@ -236,43 +336,8 @@ namespace softgrain
 
         if (three_field)
           {
-            // cell-wise L2 projections: J~ - 1 = Pi(det F - 1), p = Pi(U'(J~)), in a
-            // basis of P_{k-1} orthonormalised (modified Gram-Schmidt, twice) in the
-            // discrete L2 product of this cell, so no mass matrix is inverted: on
-            // distorted cells the monomial mass matrix has condition numbers that
-            // turned round-off into a residual floor above the Newton tolerance.
-            {
-              const Point<dim> center = cell->center();
-              const double     h      = cell->diameter();
-              for (unsigned int q = 0; q < n_q; ++q)
-                {
-                  const Point<dim> x = fe_values.quadrature_point(q);
-                  const double xi = (x[0] - center[0]) / h, eta = (x[1] - center[1]) / h;
-                  unsigned int a = 0;
-                  for (unsigned int total = 0; total <= p_degree; ++total)
-                    for (unsigned int j = 0; j <= total; ++j)
-                      N_p(a++, q) =
-                          std::pow(xi, double(total - j)) * std::pow(eta, double(j));
-                }
-              for (unsigned int a = 0; a < n_p; ++a)
-                for (unsigned int pass = 0; pass < 2; ++pass)
-                  {
-                    for (unsigned int b = 0; b < a; ++b)
-                      {
-                        double projection = 0;
-                        for (unsigned int q = 0; q < n_q; ++q)
-                          projection += N_p(a, q) * N_p(b, q) * fe_values.JxW(q);
-                        for (unsigned int q = 0; q < n_q; ++q)
-                          N_p(a, q) -= projection * N_p(b, q);
-                      }
-                    double norm_sqr = 0;
-                    for (unsigned int q = 0; q < n_q; ++q)
-                      norm_sqr += N_p(a, q) * N_p(a, q) * fe_values.JxW(q);
-                    const double inverse_norm = 1.0 / std::sqrt(norm_sqr);
-                    for (unsigned int q = 0; q < n_q; ++q)
-                      N_p(a, q) *= inverse_norm;
-                  }
-            }
+            // cell-wise L2 projections: J~ - 1 = Pi(det F - 1), p = Pi(U'(J~)), in the
+            // cell's orthonormal basis N_p of P_{k-1} (build_reference_cells())
             const unsigned int offset = cell->active_cell_index() * 2 * n_p;
             b_J                       = 0;
             for (unsigned int q = 0; q < n_q; ++q)
@@ -282,7 +347,7 @@ namespace softgrain
                 J_minus_1[q] =
                     Du[0][0] + Du[1][1] + Du[0][0] * Du[1][1] - Du[0][1] * Du[1][0];
                 for (unsigned int a = 0; a < n_p; ++a)
-                  b_J(a) += J_minus_1[q] * N_p(a, q) * fe_values.JxW(q);
+                  b_J(a) += J_minus_1[q] * N_p(a, q) * JxW_q[q];
               }
             b_p = 0;
             H   = 0;
@@ -306,7 +371,7 @@ namespace softgrain
                 const double d2U = law.pressure_derivative(J_tilde[q]);
                 for (unsigned int a = 0; a < n_p; ++a)
                   {
-                    const double Na = N_p(a, q) * fe_values.JxW(q);
+                    const double Na = N_p(a, q) * JxW_q[q];
                     b_p(a) += dU * Na;
                     for (unsigned int b = 0; b < n_p; ++b)
                       H(a, b) += d2U * Na * N_p(b, q);
@@ -340,7 +405,7 @@ namespace softgrain
             else
               law.stress_and_tangent(F[q], P, A);
 
-            const double JxW = fe_values.JxW(q);
+            const double JxW = JxW_q[q];
             status.energy += (three_field ? law.isochoric_energy(F[q]) +
                                                 law.volumetric_energy(J_tilde[q]) +
                                                 p[q] * (J_minus_1[q] + 1.0 - J_tilde[q])
@@ -354,7 +419,7 @@ namespace softgrain
             for (unsigned int i = 0; i < n_u; ++i)
               {
                 const unsigned int    ci     = component[i];
-                const Tensor<1, dim> &grad_i = fe_values.shape_grad(i, q);
+                const Tensor<1, dim> &grad_i = shape_grads[i * n_q + q];
                 cell_internal(i) += (P[ci] * grad_i) * JxW;
                 cell_scale(i) += P_size * grad_i.norm() * JxW;
                 if (need_matrix)
@@ -378,16 +443,15 @@ namespace softgrain
             if (need_matrix)
               for (unsigned int i = 0; i < n_u; ++i)
                 for (unsigned int j = 0; j <= i; ++j)
-                  cell_matrix(i, j) +=
-                      A_grad[i][component[j]] * fe_values.shape_grad(j, q);
+                  cell_matrix(i, j) += A_grad[i][component[j]] * shape_grads[j * n_q + q];
 
             if (load.body_force != nullptr)
               {
-                load.body_force->vector_value(fe_values.quadrature_point(q),
+                load.body_force->vector_value(load_values->quadrature_point(q),
                                               force_values);
                 for (unsigned int i = 0; i < n_u; ++i)
                   cell_rhs(i) += load_factor * force_values(component[i]) *
-                                 fe_values.shape_value(i, q) * JxW;
+                                 load_values->shape_value(i, q) * JxW;
               }
           }
         if (need_matrix)
@@ -433,6 +497,7 @@ namespace softgrain
                 const auto it = load.tractions.find(cell->face(f)->boundary_id());
                 if (it == load.tractions.end())
                   continue;
+                FEFaceValues<dim> &fe_face_values = *load_face_values;
                 fe_face_values.reinit(cell, f);
                 for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                   {
@@ -445,7 +510,7 @@ namespace softgrain
                   }
               }
 
-        cell->get_dof_indices(local_dofs);
+        std::copy(cell_dofs, cell_dofs + n_u, local_dofs.begin());
         for (unsigned int i = 0; i < n_u; ++i)
           status.energy -= cell_rhs(i) * state(local_dofs[i]); // dead-load work
         cell_rhs -= cell_internal;

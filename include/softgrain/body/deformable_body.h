@@ -317,6 +317,22 @@ namespace softgrain
     SparsityPattern                serial_pattern;
     Vector<double>                 u;
     Vector<double>                 cell_state;
+    /// Reference-configuration data of every cell, built by setup(): the mesh never
+    /// moves (the state is the displacement from it), so the assembly reads these
+    /// instead of re-evaluating the mapping (a spherical manifold) and
+    /// re-orthonormalising the pressure basis on every call
+    struct ReferenceCells
+    {
+      unsigned int                         n_q = 0;
+      std::vector<double>                  JxW;            ///< (cell, q)
+      std::vector<Tensor<1, dim>>          shape_grads;    ///< (cell, i, q)
+      std::vector<double>                  pressure_basis; ///< (cell, a, q): N_p
+      std::vector<types::global_dof_index> dof_indices;    ///< (cell, i)
+    };
+    ReferenceCells reference_cells;
+    void
+    build_reference_cells();
+
     /// per cell, from the last assemble(): G (n_u x n_p), H (n_p x n_p),
     /// r_J, r_p; the Newton step's cell increments are recovered from them
     mutable std::vector<double> condensation_cache;
