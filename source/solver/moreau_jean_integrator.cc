@@ -245,7 +245,8 @@ namespace softgrain
     Eigen::SparseMatrix<double>                        eigen_matrix;
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
     bool                                               analysed = false;
-    Vector<double>                                     velocity, previous_force;
+    std::vector<int> eigen_position; ///< deal.II entry k -> index in Eigen's values
+    Vector<double>   velocity, previous_force;
     // scratch of one step
     Vector<double>            u0, v0, cells0, v, dv_free;
     std::vector<int>          slot;          ///< boundary node -> compliance slot
@@ -687,6 +688,67 @@ namespace softgrain
     for (unsigned int c = 0; c < nc; ++c)
       for (unsigned int k = 0; k < candidates[c].n_terms; ++k)
         entries[candidates[c].terms[k].body].emplace_back(c, k);
+    // The pattern of W, fixed within the step: row contact ca couples to every contact
+    // that shares a body with it. The body blocks are summed into it in place, in the
+    // order (body, term, term) in which setFromTriplets() would sum the same entries
+    // (the same bits), without ~(terms per body)^2 x 4 triplets per Newton iteration
+    // (5.8 million at N_p = 256 and P/E = 0.5).
+    std::vector<std::vector<unsigned int>> body_contacts(n_b); // unique, by first term
+    std::vector<std::vector<unsigned int>> entry_local(n_b);   // entry -> its index there
+    std::vector<std::vector<unsigned int>> contact_columns(nc);
+    {
+      std::vector<int> local(nc, -1);
+      for (unsigned int b = 0; b < n_b; ++b)
+        {
+          for (const auto &[c, k] : entries[b])
+            {
+              if (local[c] < 0)
+                {
+                  local[c] = body_contacts[b].size();
+                  body_contacts[b].push_back(c);
+                }
+              entry_local[b].push_back(local[c]);
+            }
+          for (const unsigned int c : body_contacts[b])
+            {
+              local[c] = -1;
+              contact_columns[c].insert(contact_columns[c].end(),
+                                        body_contacts[b].begin(),
+                                        body_contacts[b].end());
+            }
+        }
+      for (auto &columns : contact_columns)
+        {
+          std::sort(columns.begin(), columns.end());
+          columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+        }
+    }
+    // CSR of W (2 nc rows; rows 2c and 2c + 1 share the columns 2c', 2c' + 1)
+    std::vector<int> W_outer(2 * nc + 1, 0), W_inner;
+    for (unsigned int c = 0; c < nc; ++c)
+      for (unsigned int i = 0; i < 2; ++i)
+        W_outer[2 * c + i + 1] = W_outer[2 * c + i] + 2 * contact_columns[c].size();
+    W_inner.resize(W_outer.back());
+    for (unsigned int c = 0; c < nc; ++c)
+      for (unsigned int i = 0; i < 2; ++i)
+        for (std::size_t p = 0; p < contact_columns[c].size(); ++p)
+          for (unsigned int j = 0; j < 2; ++j)
+            W_inner[W_outer[2 * c + i] + 2 * p + j] = 2 * contact_columns[c][p] + j;
+    // per body: the place of (local a, local b) in row a's columns
+    std::vector<std::vector<unsigned int>> block_position(n_b);
+    for (unsigned int b = 0; b < n_b; ++b)
+      {
+        const auto &list = body_contacts[b];
+        block_position[b].resize(list.size() * list.size());
+        for (std::size_t la = 0; la < list.size(); ++la)
+          {
+            const auto &columns = contact_columns[list[la]];
+            for (std::size_t lb = 0; lb < list.size(); ++lb)
+              block_position[b][la * list.size() + lb] =
+                  std::lower_bound(columns.begin(), columns.end(), list[lb]) -
+                  columns.begin();
+          }
+      }
     std::vector<std::vector<unsigned int>> on_wall(n_w);
     for (unsigned int c = 0; c < nc; ++c)
       if (candidates[c].contact.wall >= 0)
@@ -815,18 +877,43 @@ namespace softgrain
       // 16, ... up to 'Maximum mass shift', or the step fails
       for (double shift = 0;;)
         {
-          std::vector<Eigen::Triplet<double>> entries;
-          entries.reserve(s.iteration_matrix.n_nonzero_elements());
-          for (unsigned int row = 0; row < s.iteration_matrix.m(); ++row)
-            for (auto e = s.iteration_matrix.begin(row); e != s.iteration_matrix.end(row);
-                 ++e)
-              entries.emplace_back(row, e->column(), e->value());
-          s.eigen_matrix.resize(u.size(), u.size());
-          s.eigen_matrix.setFromTriplets(entries.begin(), entries.end());
           if (!s.analysed)
             {
+              std::vector<Eigen::Triplet<double>> entries;
+              entries.reserve(s.iteration_matrix.n_nonzero_elements());
+              for (unsigned int row = 0; row < s.iteration_matrix.m(); ++row)
+                for (auto e = s.iteration_matrix.begin(row);
+                     e != s.iteration_matrix.end(row);
+                     ++e)
+                  entries.emplace_back(row, e->column(), e->value());
+              s.eigen_matrix.resize(u.size(), u.size());
+              s.eigen_matrix.setFromTriplets(entries.begin(), entries.end());
               s.ldlt.analyzePattern(s.eigen_matrix);
+              // where each entry of deal.II's pattern sits in Eigen's (both fixed)
+              s.eigen_position.clear();
+              s.eigen_position.reserve(entries.size());
+              for (const auto &entry : entries)
+                {
+                  const int *begin = s.eigen_matrix.innerIndexPtr() +
+                                     s.eigen_matrix.outerIndexPtr()[entry.col()];
+                  const int *end = s.eigen_matrix.innerIndexPtr() +
+                                   s.eigen_matrix.outerIndexPtr()[entry.col() + 1];
+                  const int *at = std::lower_bound(begin, end, entry.row());
+                  Assert(at != end && *at == entry.row(), dealii::ExcInternalError());
+                  s.eigen_position.push_back(at - s.eigen_matrix.innerIndexPtr());
+                }
               s.analysed = true;
+            }
+          else
+            {
+              // the values in place: the same numbers setFromTriplets() would store
+              double     *values = s.eigen_matrix.valuePtr();
+              std::size_t k      = 0;
+              for (unsigned int row = 0; row < s.iteration_matrix.m(); ++row)
+                for (auto e = s.iteration_matrix.begin(row);
+                     e != s.iteration_matrix.end(row);
+                     ++e)
+                  values[s.eigen_position[k++]] = e->value();
             }
           s.ldlt.factorize(s.eigen_matrix);
           if (s.ldlt.info() == Eigen::Success)
@@ -939,8 +1026,7 @@ namespace softgrain
             problem.n_contacts = nc;
             problem.q.setZero(2 * nc);
             problem.mu.resize(nc);
-            double                              q_without_walls = 0;
-            std::vector<Eigen::Triplet<double>> triplets;
+            double q_without_walls = 0;
             for (unsigned int c = 0; c < nc; ++c)
               {
                 const Candidate   &cc = candidates[c];
@@ -965,16 +1051,25 @@ namespace softgrain
             // the error's scale without the walls' free flight (FrictionContactProblem)
             problem.q_scale = std::sqrt(q_without_walls);
             // body blocks: sum over terms on the same body of c_k c_l F_a^T C F_b
+            std::vector<double> W_values(W_inner.size(), 0.0);
             for (unsigned int b = 0; b < n_b; ++b)
               {
-                const BodyState &s = *states[b];
-                for (const auto &[ca, ka] : entries[b])
+                const BodyState    &s        = *states[b];
+                const std::size_t   n_local  = body_contacts[b].size();
+                const unsigned int *position = block_position[b].data();
+                for (std::size_t ea = 0; ea < entries[b].size(); ++ea)
                   {
-                    const Candidate   &A   = candidates[ca];
-                    const Tensor<1, 2> na  = A.contact.normal, ta({-na[1], na[0]});
-                    const auto        &dof = s.boundary[A.terms[ka].node].dofs;
-                    for (const auto &[cb, kb] : entries[b])
+                    const auto [ca, ka]     = entries[b][ea];
+                    const Candidate    &A   = candidates[ca];
+                    const Tensor<1, 2>  na  = A.contact.normal, ta({-na[1], na[0]});
+                    const auto         &dof = s.boundary[A.terms[ka].node].dofs;
+                    const unsigned int *row_position =
+                        position + entry_local[b][ea] * n_local;
+                    double *row_n = W_values.data() + W_outer[2 * ca];
+                    double *row_t = W_values.data() + W_outer[2 * ca + 1];
+                    for (std::size_t eb = 0; eb < entries[b].size(); ++eb)
                       {
+                        const auto [cb, kb]     = entries[b][eb];
                         const Candidate   &B    = candidates[cb];
                         const Tensor<1, 2> nb   = B.contact.normal, tb({-nb[1], nb[0]});
                         const unsigned int slot = s.slot[B.terms[kb].node];
@@ -983,18 +1078,24 @@ namespace softgrain
                           for (unsigned int j = 0; j < 2; ++j)
                             C[i][j] = s.columns(dof[i], 2 * slot + j);
                         C *= A.terms[ka].coefficient * B.terms[kb].coefficient;
-                        triplets.emplace_back(2 * ca, 2 * cb, na * (C * nb));
-                        triplets.emplace_back(2 * ca, 2 * cb + 1, na * (C * tb));
-                        triplets.emplace_back(2 * ca + 1, 2 * cb, ta * (C * nb));
-                        triplets.emplace_back(2 * ca + 1, 2 * cb + 1, ta * (C * tb));
+                        const unsigned int at = 2 * row_position[entry_local[b][eb]];
+                        row_n[at] += na * (C * nb);
+                        row_n[at + 1] += na * (C * tb);
+                        row_t[at] += ta * (C * nb);
+                        row_t[at + 1] += ta * (C * tb);
                       }
                   }
               }
             for (unsigned int w = 0; w < n_w; ++w)
               if (wall_compliance[w] > 0 && !on_wall[w].empty())
                 problem.rank_one.push_back({wall_compliance[w], on_wall[w]});
-            problem.W.resize(2 * nc, 2 * nc);
-            problem.W.setFromTriplets(triplets.begin(), triplets.end());
+            problem.W = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
+                2 * nc,
+                2 * nc,
+                W_inner.size(),
+                W_outer.data(),
+                W_inner.data(),
+                W_values.data());
 
             Eigen::VectorXd    u_local;
             NlgsSolver::Result contact_result;
