@@ -166,7 +166,16 @@ namespace softgrain
         result.iterations = k;
         if (!solve_on(active, rn))
           break;
-        un       = N_times(rn) + q;
+        un = N_times(rn) + q;
+        // an iterate within the tolerance ends it even where the next set would differ:
+        // at a degenerate contact (r_n = u_n = 0 in the solution) round-off in r_n and
+        // u_n flips the contact in and out of the set for ever
+        const double error = error_of(rn);
+        if (error <= tolerance)
+          {
+            pdas_converged = true;
+            break;
+          }
         previous = active;
         for (unsigned int i = 0; i < nc; ++i)
           active[i] = rn(i) - un(i) / diagonal(i) > 0;
@@ -175,7 +184,6 @@ namespace softgrain
             pdas_converged = true;
             break;
           }
-        const double error = error_of(rn);
         if (error < best_error)
           {
             best_error = error;

@@ -400,11 +400,14 @@ TEST(Nlgs, LightWallIsSolvedToTheToleranceOfTheBodies)
   EXPECT_GT(against_q, 100 * against_bodies);
 }
 
-// A frictionless problem on which the primal-dual active set method cycles from r = 0
-// (found by a search over random SPD problems; N = B B^T + I restricted to the normal
-// rows is not an M-matrix): the primal method it falls back on ends with the exact
-// solution, that of Lemke's method and of the enumeration of all sign patterns.
-TEST(ActiveSet, CyclingPrimalDualSetIsResolvedByThePrimalMethod)
+// A frictionless problem on which the primal-dual active set method "cycled" from r = 0
+// (found by a search over random SPD problems). The cycle was round-off: contact 0 is
+// degenerate in the solution (r_n = u_n = 0), and r_n ~ -1e-17, u_n ~ -9e-16 flipped it
+// in and out of the set for ever, so the primal method had to end it. The primal-dual
+// method now ends on the natural-map error in a few iterations; the primal method alone
+// (max_iterations = 0) finds the same solution, that of Lemke's method and of the
+// enumeration of all sign patterns.
+TEST(ActiveSet, DegenerateContactEndsOnTheToleranceAndThePrimalMethodAgrees)
 {
   Eigen::MatrixXd B(6, 6);
   B << -4, -3, -3, 0, -3, -5, 1, 3, 4, 0, 5, 5, 3, 0, -1, 5, 6, -7, 2, 8, 5, -1, -3, 0,
@@ -415,21 +418,31 @@ TEST(ActiveSet, CyclingPrimalDualSetIsResolvedByThePrimalMethod)
   problem.q.resize(6);
   problem.q << -6, -7, 17, 14, -21, 6;
   problem.mu = Eigen::VectorXd::Zero(3);
-  for (const unsigned int cap : {30u, 1000u})
+
+  Eigen::VectorXd r_lemke, u_lemke;
+  ASSERT_TRUE(solve_contact_lemke(problem, r_lemke, u_lemke));
+  // the degenerate contact: neither an impulse nor a gap velocity
+  EXPECT_LT(std::abs(r_lemke(0)), 1e-14 * r_lemke.norm());
+  EXPECT_LT(std::abs(u_lemke(0)), 1e-13 * problem.q.norm());
+  EXPECT_GT(r_lemke(4), 0.0);
+  const auto solutions = enumerate_solutions(problem);
+  ASSERT_FALSE(solutions.empty());
+
+  for (const unsigned int cap : {0u, 30u})
     {
       Eigen::VectorXd r, u;
       const auto      result = ActiveSetSolver::solve(problem, r, u, 1e-12, cap);
-      // the primal-dual method did not settle even with 1000 iterations: it cycles
-      EXPECT_GT(result.primal_iterations, 0u) << cap;
-      EXPECT_EQ(result.iterations, cap + result.primal_iterations);
-      ASSERT_TRUE(result.converged);
+      ASSERT_TRUE(result.converged) << cap;
+      if (cap == 0)
+        EXPECT_GT(result.primal_iterations, 0u);
+      else
+        {
+          EXPECT_EQ(result.primal_iterations, 0u);
+          EXPECT_LE(result.iterations, 3u);
+        }
       EXPECT_LT(result.error, 1e-14);
-      Eigen::VectorXd r_lemke, u_lemke;
-      ASSERT_TRUE(solve_contact_lemke(problem, r_lemke, u_lemke));
-      EXPECT_LT((r - r_lemke).norm(), 1e-12 * r_lemke.norm());
+      EXPECT_LT((r - r_lemke).norm(), 1e-12 * r_lemke.norm()) << cap;
       // N positive definite: one solution (found once per sign of the zero slip)
-      const auto solutions = enumerate_solutions(problem);
-      ASSERT_FALSE(solutions.empty());
       for (const Eigen::VectorXd &solution : solutions)
         EXPECT_LT((r - solution).norm(), 1e-12 * r.norm());
       EXPECT_GT(r.norm(), 0.0);

@@ -13,12 +13,14 @@ namespace softgrain
   ///
   /// First the primal-dual active set method (Hintermueller, Ito, Kunisch): guess the
   /// contacts that carry an impulse (r_n - u_n / N_ii > 0), solve N_AA r_A = -q_A by a
-  /// sparse Cholesky factorisation, repeat until the set does not change. Exact where it
-  /// settles, in a few iterations from a warm start, independently of the conditioning
-  /// that slows Gauss-Seidel (many nodes of one body pair share its rigid-body
-  /// compliance). N is not an M-matrix, so the set can cycle: in a frictionless N_p = 64
-  /// compression it did 300 times in the first 19 pressure levels (from the first on),
-  /// and each time the NLGS had to take over.
+  /// sparse Cholesky factorisation, repeat until the set does not change or the iterate
+  /// meets the tolerance. Exact where it settles, in a few iterations from a warm start,
+  /// independently of the conditioning that slows Gauss-Seidel (many nodes of one body
+  /// pair share its rigid-body compliance). N is not an M-matrix, so the set can cycle:
+  /// in a frictionless N_p = 64 compression it did 300 times in the first 19 pressure
+  /// levels (from the first on), and each time the NLGS had to take over (some of these
+  /// may have been the round-off flip of a degenerate contact, r_n = u_n = 0 in the
+  /// solution, in and out of the set: the tolerance test now ends those).
   ///
   /// Where it has not settled after @p max_iterations, a primal feasible active set
   /// method (Lawson-Hanson) starts from its best iterate: every iterate is >= 0 and
