@@ -259,6 +259,9 @@ namespace softgrain
                 row.condensation_seconds += report.condensation_seconds;
                 row.detection_seconds += report.detection_seconds;
                 row.contact_seconds += report.contact_seconds;
+                row.contact_solves += report.contact_solves;
+                row.active_set_iterations += report.active_set_iterations;
+                row.primal_iterations += report.primal_iterations;
                 if (!report.converged)
                   {
                     ++row.cuts;
@@ -325,7 +328,10 @@ namespace softgrain
                        << ", factorisation " << row.factorization_seconds
                        << ", condensation " << row.condensation_seconds << ", detection "
                        << row.detection_seconds << ", contact " << row.contact_seconds
-                       << ", nlgs sweeps " << row.nlgs_iterations << std::endl;
+                       << ", nlgs sweeps " << row.nlgs_iterations << ", contact solves "
+                       << row.contact_solves << " (active set factorisations "
+                       << row.active_set_iterations << ", primal "
+                       << row.primal_iterations << ")" << std::endl;
               }
           }
         while (stage < P[l]);
@@ -505,6 +511,9 @@ namespace softgrain
                       "newton_iterations",
                       "nlgs_iterations",
                       "nlgs_error",
+                      "contact_solves",
+                      "active_set_iterations",
+                      "primal_iterations",
                       "steps",
                       "cuts",
                       "mass_shifts",
@@ -542,6 +551,9 @@ namespace softgrain
         table.set("newton_iterations", row.newton_iterations);
         table.set("nlgs_iterations", row.nlgs_iterations);
         table.set("nlgs_error", row.nlgs_error);
+        table.set("contact_solves", row.contact_solves);
+        table.set("active_set_iterations", row.active_set_iterations);
+        table.set("primal_iterations", row.primal_iterations);
         table.set("steps", row.steps);
         table.set("cuts", row.cuts);
         table.set("mass_shifts", row.mass_shifts);

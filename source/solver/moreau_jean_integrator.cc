@@ -220,8 +220,11 @@ namespace softgrain
     {
       if (rotation_scale == 0)
         return;
-      const Eigen::RowVectorXd gy = rotation_g.transpose() * y;
-      y -= (rotation_scale / rotation_denominator) * rotation_z * gy;
+      // column by column: a column's value does not depend on the others (a repeat of
+      // the step computes only the columns of nodes new to its contacts)
+      for (long j = 0; j < y.cols(); ++j)
+        y.col(j) -= (rotation_scale / rotation_denominator * rotation_g.dot(y.col(j))) *
+                    rotation_z;
     }
 
     Point<2>
@@ -252,9 +255,15 @@ namespace softgrain
     std::vector<int>          slot;          ///< boundary node -> compliance slot
     std::vector<unsigned int> contact_nodes; ///< slot -> boundary node
     Eigen::MatrixXd           columns; ///< A^-1 e for both DoFs of each slot (n x 2m)
-    bool                      ok = true;
-    std::string               failure;
-    double                    min_J = 1, max_J = 1, update = 0;
+    /// ldlt, dv_free, the rotation term, min/max J and shifts are those of the current
+    /// step's start iterate (Newton iteration 1), which a repeat of the step reuses
+    bool start_linearised = false;
+    /// the previous attempt's slots and columns, for a repeat of the step
+    std::vector<int> previous_slot;
+    Eigen::MatrixXd  previous_columns;
+    bool             ok = true;
+    std::string      failure;
+    double           min_J = 1, max_J = 1, update = 0;
     double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0;
     unsigned int shifts = 0; ///< shifted factorisations in this step
     // rigid rotation term (Rotation load stiffness)
@@ -562,7 +571,7 @@ namespace softgrain
     StepReport             discarded; // the time of repeated attempts counts too
     for (unsigned int repeat = 0;; ++repeat)
       {
-        StepReport report = attempt(h, forced, relinearised);
+        StepReport report = attempt(h, forced, relinearised, repeat > 0);
         report.repeats    = repeat;
         report.add_work(discarded);
         if (!report.converged)
@@ -650,7 +659,8 @@ namespace softgrain
   MoreauJeanIntegrator::StepReport
   MoreauJeanIntegrator::attempt(const double                  h,
                                 const std::set<ForcedKey>    &forced,
-                                const std::vector<Candidate> &relinearised)
+                                const std::vector<Candidate> &relinearised,
+                                const bool                    repeat)
   {
     StepReport         report;
     const double       theta      = settings.theta;
@@ -670,6 +680,11 @@ namespace softgrain
     for (auto &state : states)
       {
         BodyState &s = *state;
+        if (repeat)
+          {
+            s.previous_slot.swap(s.slot);
+            s.previous_columns.swap(s.columns);
+          }
         s.slot.assign(s.boundary.size(), -1);
         s.contact_nodes.clear();
       }
@@ -778,10 +793,14 @@ namespace softgrain
         s.v0         = s.velocity;
         s.cells0     = s.body->cell_fields();
         s.v          = s.v0;
-        s.dv_free.reinit(s.v.size());
         s.columns.resize(s.v.size(), 2 * s.contact_nodes.size());
         s.assembly_seconds = s.factorization_seconds = s.condensation_seconds = 0;
-        s.shifts                                                              = 0;
+        if (!repeat || !s.start_linearised)
+          {
+            s.dv_free.reinit(s.v.size());
+            s.shifts           = 0;
+            s.start_linearised = false;
+          }
       }
     Eigen::VectorXd r(2 * nc);
     for (unsigned int c = 0; c < nc; ++c)
@@ -812,16 +831,61 @@ namespace softgrain
         }
     };
 
-    // Newton iteration of one body: its free velocity correction and its compliance
-    // columns at the current iterate (independent of the other bodies)
-    auto linearise = [&](BodyState &s) {
+    // Newton iteration @p it of one body: its free velocity correction and its
+    // compliance columns at the current iterate (independent of the other bodies). A
+    // repeat of the step (same start, same h) has the same start iterate: its
+    // assembly, factorisation and free velocity are kept from the first attempt, and
+    // only the columns of nodes new to the contacts are computed (the same numbers as
+    // computing all of them again)
+    auto linearise = [&](BodyState &s, const unsigned int it) {
       s.ok = true;
       dealii::Timer   timer;
       Vector<double> &u = s.body->displacement();
       u                 = s.u0;
       u.add(h * theta, s.v, h * (1 - theta), s.v0);
-      SparseMatrix<double> &K           = s.tangent;
-      const auto           &constraints = s.body->hanging_node_constraints();
+      const auto &constraints = s.body->hanging_node_constraints();
+      const auto  condense    = [&](const std::vector<unsigned int> &nodes) {
+        if (nodes.empty())
+          return Eigen::MatrixXd(u.size(), 0);
+        Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(u.size(), 2 * nodes.size());
+        for (unsigned int k = 0; k < nodes.size(); ++k)
+          for (unsigned int d = 0; d < 2; ++d)
+            unit(s.boundary[nodes[k]].dofs[d], 2 * k + d) = 1.0;
+        Eigen::MatrixXd columns = s.ldlt.solve(unit);
+        s.apply_rotation_term(columns);
+        if (constraints.n_constraints() > 0)
+          for (long j = 0; j < columns.cols(); ++j)
+            {
+              Vector<double> column(u.size());
+              std::copy(columns.col(j).data(),
+                        columns.col(j).data() + u.size(),
+                        column.begin());
+              constraints.distribute(column);
+              std::copy(column.begin(), column.end(), columns.col(j).data());
+            }
+        return columns;
+      };
+      if (repeat && it == 1 && s.start_linearised)
+        {
+          std::vector<unsigned int> missing;
+          for (const unsigned int node : s.contact_nodes)
+            if (s.previous_slot.empty() || s.previous_slot[node] < 0)
+              missing.push_back(node);
+          const Eigen::MatrixXd fresh = condense(missing);
+          for (unsigned int k = 0, m = 0; k < s.contact_nodes.size(); ++k)
+            {
+              const unsigned int node = s.contact_nodes[k];
+              if (s.previous_slot.empty() || s.previous_slot[node] < 0)
+                s.columns.middleCols<2>(2 * k) = fresh.middleCols<2>(2 * m++);
+              else
+                s.columns.middleCols<2>(2 * k) =
+                    s.previous_columns.middleCols<2>(2 * s.previous_slot[node]);
+            }
+          s.condensation_seconds += timer.wall_time();
+          return;
+        }
+      s.start_linearised      = false;
+      SparseMatrix<double> &K = s.tangent;
       Vector<double>        rhs(u.size());
       const AssemblyStatus  status = s.body->assemble_serial(
           u,
@@ -967,30 +1031,13 @@ namespace softgrain
         std::copy(x.data(), x.data() + x.size(), s.dv_free.begin());
         constraints.distribute(s.dv_free);
       }
+      s.start_linearised = it == 1;
       s.factorization_seconds += timer.wall_time();
       timer.restart();
       // condensation onto the contact nodes: A^-1 e for both DoFs of each, in one
       // multi-right-hand-side solve
       if (s.contact_nodes.size() > 0)
-        {
-          Eigen::MatrixXd unit =
-              Eigen::MatrixXd::Zero(u.size(), 2 * s.contact_nodes.size());
-          for (unsigned int k = 0; k < s.contact_nodes.size(); ++k)
-            for (unsigned int d = 0; d < 2; ++d)
-              unit(s.boundary[s.contact_nodes[k]].dofs[d], 2 * k + d) = 1.0;
-          s.columns = s.ldlt.solve(unit);
-          s.apply_rotation_term(s.columns);
-          if (constraints.n_constraints() > 0)
-            for (long j = 0; j < s.columns.cols(); ++j)
-              {
-                Vector<double> column(u.size());
-                std::copy(s.columns.col(j).data(),
-                          s.columns.col(j).data() + u.size(),
-                          column.begin());
-                constraints.distribute(column);
-                std::copy(column.begin(), column.end(), s.columns.col(j).data());
-              }
-        }
+        s.columns = condense(s.contact_nodes);
       s.condensation_seconds += timer.wall_time();
     };
 
@@ -1002,7 +1049,7 @@ namespace softgrain
             n_b,
             [&](const unsigned int begin, const unsigned int end) {
               for (unsigned int b = begin; b < end; ++b)
-                linearise(*states[b]);
+                linearise(*states[b], it);
             },
             1);
         report.min_J = 1e300;
@@ -1134,6 +1181,7 @@ namespace softgrain
                   const auto      set_result =
                       ActiveSetSolver::solve(p, r_set, u_set, contact.tolerance);
                   report.active_set_iterations += set_result.iterations;
+                  report.primal_iterations += set_result.primal_iterations;
                   const double error = set_result.error; // on p, at r_set
                   if (set_result.converged && error <= contact.tolerance)
                     {

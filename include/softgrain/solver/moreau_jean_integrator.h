@@ -99,7 +99,9 @@ namespace softgrain
       unsigned int most_kinetic_body       = 0;
       unsigned int contact_solves          = 0;
       unsigned int mass_shifts             = 0; ///< shifted factorisations (all bodies)
-      unsigned int active_set_iterations   = 0; ///< of the frictionless active set
+      /// factorisations of N_AA by the frictionless active set methods, and those of
+      /// them by its primal (Lawson-Hanson) fallback
+      unsigned int active_set_iterations = 0, primal_iterations = 0;
       /// repetitions of the step with nodes that were not candidates at its start but
       /// penetrated by its end (a wall or a body moving further than detection foresaw)
       unsigned int repeats = 0;
@@ -108,7 +110,7 @@ namespace softgrain
       double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
              detection_seconds = 0, contact_seconds = 0;
 
-      /// adds the phase times and the NLGS sweeps of @p other
+      /// adds the phase times, the NLGS sweeps and the contact solves' counts of @p other
       void
       add_work(const StepReport &other)
       {
@@ -118,6 +120,9 @@ namespace softgrain
         detection_seconds += other.detection_seconds;
         contact_seconds += other.contact_seconds;
         nlgs_iterations += other.nlgs_iterations;
+        contact_solves += other.contact_solves;
+        active_set_iterations += other.active_set_iterations;
+        primal_iterations += other.primal_iterations;
       }
     };
 
@@ -200,11 +205,13 @@ namespace softgrain
     /// The step proper; step() repeats it with missed nodes forced into detection and
     /// with the node-to-segment contacts @p relinearised at the end state of the
     /// previous attempt (added to, or replacing those of the same key in, the
-    /// detection at the start).
+    /// detection at the start). @p repeat: the step was attempted at this h from this
+    /// state before (the bodies' linearisation at the start iterate is reused).
     StepReport
     attempt(double                        h,
             const std::set<ForcedKey>    &forced,
-            const std::vector<Candidate> &relinearised);
+            const std::vector<Candidate> &relinearised,
+            bool                          repeat);
     static WarmStartKey
     key(const Contact &c);
     /// Each candidate of @p from replaces the one of the same key in @p into, or is
