@@ -26,6 +26,17 @@ file(GLOB_RECURSE SOFTGRAIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source
 add_library(softgrain_core STATIC ${SOFTGRAIN_SOURCES})
 target_include_directories(softgrain_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(softgrain_core Eigen3::Eigen)
+# CHOLMOD (SuiteSparse, which deal.II's UMFPACK already brings) for the contact active
+# set's supernodal factorisation; its include directory only for the file that uses it,
+# so that the other translation units keep their flags
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY)
+  message(FATAL_ERROR "softgrain needs CHOLMOD (Debian: libsuitesparse-dev)")
+endif()
+set_source_files_properties(${CMAKE_SOURCE_DIR}/source/contact/active_set_solver.cc
+  PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY})
 deal_ii_setup_target(softgrain_core)
 
 add_executable(softgrain source/main.cc)

@@ -1,20 +1,35 @@
 // Contact-layer performance figures.
 //  1. The NLGS on the fc2d problems of ../shared/fc2d: sweeps, seconds and contacts per
 //     second (contact updates / s) to the tolerance used by the tests.
-//  2. The single-particle compression (pressure mode, a short programme of levels) for
+//  2. The frictionless active set on synthetic dense packings up to the size of the
+//     N_p = 256 compression near P/E = 0.5 (G x G bodies on a triangular lattice, 8
+//     node contacts per neighbour pair, a dense random SPD compliance block per body,
+//     ~87 % of the contacts active in the exact solution): seconds and factorisations
+//     of ActiveSetSolver::solve from a cold start, and one factorisation of the whole
+//     normal block by Eigen's simplicial LDL^T against CHOLMOD's supernodal LL^T (the
+//     size from which the solver uses CHOLMOD comes from this table).
+//  3. The single-particle compression (pressure mode, a short programme of levels) for
 //     k = 1..4: seconds per Moreau-Jean step, per contact solve, and for the whole run.
 // Usage: bench_contact [fc2d folder=../shared/fc2d] [refinement=3] [levels=10]
+#include <softgrain/base/blas_threads.h>
+#include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/friction_contact_problem.h>
 #include <softgrain/contact/nlgs_solver.h>
 #include <softgrain/scene/scene.h>
 #include <softgrain/scene/single_particle_scene.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <vector>
 
 using namespace softgrain;
 
@@ -70,6 +85,120 @@ main(int argc, char **argv)
                   best.error,
                   best.seconds,
                   double(problem.n_contacts) * best.iterations / best.seconds);
+    }
+
+  std::printf(
+      "\n# frictionless active set, synthetic packings of G x G bodies, best of 3 "
+      "runs; one factorisation of the whole normal block S (ordering included) "
+      "by Eigen's simplicial LDL^T and by CHOLMOD's supernodal LL^T\n");
+  std::printf("%4s %8s %10s %8s %12s %12s %12s %14s %14s\n",
+              "G",
+              "contacts",
+              "nnz(S)",
+              "factors",
+              "error",
+              "|r-r*|/|r*|",
+              "solve_s",
+              "simplicial_s",
+              "supernodal_s");
+  for (const unsigned int G : {6u, 8u, 10u, 12u, 16u})
+    {
+      const unsigned int                     per_pair = 8;
+      std::vector<std::vector<unsigned int>> on_body(G * G);
+      unsigned int                           nc  = 0;
+      const auto                             add = [&](unsigned int a, unsigned int b) {
+        for (unsigned int k = 0; k < per_pair; ++k, ++nc)
+          {
+            on_body[a].push_back(nc);
+            on_body[b].push_back(nc);
+          }
+      };
+      for (unsigned int i = 0; i < G; ++i)
+        for (unsigned int j = 0; j < G; ++j)
+          {
+            const unsigned int b = i * G + j;
+            if (j + 1 < G)
+              add(b, b + 1);
+            if (i + 1 < G)
+              add(b, b + G);
+            if (i + 1 < G && j + 1 < G)
+              add(b, b + G + 1);
+          }
+      std::mt19937                           random(1);
+      std::uniform_real_distribution<double> uniform(0, 1);
+      std::vector<Eigen::Triplet<double>>    entries;
+      for (const auto &list : on_body)
+        {
+          const long            m = list.size();
+          const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(m, m, [&]() {
+            return 2 * uniform(random) - 1;
+          });
+          const Eigen::MatrixXd block =
+              B * B.transpose() / m + 0.1 * Eigen::MatrixXd::Identity(m, m);
+          for (long a = 0; a < m; ++a)
+            for (long b = 0; b < m; ++b)
+              {
+                entries.emplace_back(2 * list[a], 2 * list[b], block(a, b));
+                if (a == b)
+                  entries.emplace_back(2 * list[a] + 1, 2 * list[a] + 1, 1.0);
+              }
+        }
+      FrictionContactProblem problem;
+      problem.n_contacts = nc;
+      problem.W.resize(2 * nc, 2 * nc);
+      problem.W.setFromTriplets(entries.begin(), entries.end());
+      problem.mu = Eigen::VectorXd::Zero(nc);
+      // q from a known solution: r* > 0 on the active contacts, u* > 0 on the others
+      Eigen::VectorXd r_exact = Eigen::VectorXd::Zero(2 * nc), u_exact = r_exact;
+      for (unsigned int i = 0; i < nc; ++i)
+        (uniform(random) < 0.87 ? r_exact : u_exact)(2 * i) = 0.1 + uniform(random);
+      problem.q = u_exact - problem.W * r_exact;
+      ActiveSetSolver::Result best;
+      double                  seconds = 1e300, difference = 0;
+      for (int repeat = 0; repeat < 3; ++repeat)
+        {
+          Eigen::VectorXd r, u;
+          dealii::Timer   timer;
+          const auto      result = ActiveSetSolver::solve(problem, r, u, 1e-10);
+          if (timer.wall_time() < seconds)
+            {
+              seconds    = timer.wall_time();
+              best       = result;
+              difference = (r - r_exact).norm() / r_exact.norm();
+            }
+        }
+      Eigen::SparseMatrix<double> S(nc, nc);
+      {
+        std::vector<Eigen::Triplet<double>> normal;
+        for (const auto &e : entries)
+          if (e.row() % 2 == 0 && e.col() % 2 == 0)
+            normal.emplace_back(e.row() / 2, e.col() / 2, e.value());
+        S.setFromTriplets(normal.begin(), normal.end());
+      }
+      use_single_threaded_blas(); // as in the solver (it did it already)
+      double simplicial = 1e300, supernodal = 1e300;
+      for (int repeat = 0; repeat < 3; ++repeat)
+        {
+          dealii::Timer                                      timer;
+          Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(S);
+          simplicial = std::min(simplicial, timer.wall_time());
+          timer.restart();
+          Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
+          llt.cholmod().nmethods           = 1;
+          llt.cholmod().method[0].ordering = CHOLMOD_AMD;
+          llt.compute(S);
+          supernodal = std::min(supernodal, timer.wall_time());
+        }
+      std::printf("%4u %8u %10ld %8u %12.3e %12.3e %12.4f %14.4f %14.4f\n",
+                  G,
+                  nc,
+                  long(S.nonZeros()),
+                  best.iterations,
+                  best.error,
+                  difference,
+                  seconds,
+                  simplicial,
+                  supernodal);
     }
 
   std::printf(

@@ -1,5 +1,7 @@
+#include <softgrain/base/blas_threads.h>
 #include <softgrain/contact/active_set_solver.h>
 
+#include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 
@@ -9,6 +11,12 @@
 
 namespace softgrain
 {
+  namespace
+  {
+    /// the size of N_AA from which CHOLMOD's supernodal factorisation is used
+    constexpr long supernodal_minimum = 1500;
+  } // namespace
+
   ActiveSetSolver::Result
   ActiveSetSolver::solve(const FrictionContactProblem &problem,
                          Eigen::VectorXd              &r,
@@ -16,6 +24,7 @@ namespace softgrain
                          const double                  tolerance,
                          const unsigned int            max_iterations)
   {
+    use_single_threaded_blas(); // CHOLMOD's supernodes call BLAS
     Result             result;
     const unsigned int nc = problem.n_contacts;
     if (r.size() != 2 * nc)
@@ -79,13 +88,26 @@ namespace softgrain
       x.setZero(nc);
       if (members.empty())
         return true;
-      const long                          m = members.size();
-      std::vector<Eigen::Triplet<double>> block;
-      for (const unsigned int i : members)
-        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(S, i); it;
-             ++it)
-          if (index[it.col()] >= 0)
-            block.emplace_back(index[i], index[it.col()], it.value());
+      const long m = members.size();
+      // S_AA's lower triangle, column by column: S is symmetric, so its row i (sorted)
+      // is column i, and the renumbering keeps the order
+      std::vector<int>    outer(m + 1, 0), inner;
+      std::vector<double> values;
+      inner.reserve(S.nonZeros() / 2 + nc);
+      values.reserve(S.nonZeros() / 2 + nc);
+      for (long a = 0; a < m; ++a)
+        {
+          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(S,
+                                                                              members[a]);
+               it;
+               ++it)
+            if (index[it.col()] >= a)
+              {
+                inner.push_back(index[it.col()]);
+                values.push_back(it.value());
+              }
+          outer[a + 1] = inner.size();
+        }
       // U: one column per wall with active contacts, C = diag(c_w)
       std::vector<double> c;
       Eigen::MatrixXd     U = Eigen::MatrixXd::Zero(m, walls.size());
@@ -102,29 +124,56 @@ namespace softgrain
             c.push_back(term.coefficient);
         }
       U.conservativeResize(m, c.size());
-      Eigen::SparseMatrix<double> SAA(m, m);
-      SAA.setFromTriplets(block.begin(), block.end());
+      const Eigen::Map<const Eigen::SparseMatrix<double>> SAA(
+          m, m, inner.size(), outer.data(), inner.data(), values.data());
       Eigen::VectorXd rhs(m);
       for (long a = 0; a < m; ++a)
         rhs(a) = -q(members[a]);
-      Eigen::VectorXd                                    rA;
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(SAA);
-      if (cholesky.info() == Eigen::Success && (cholesky.vectorD().array() > 0).all())
+      Eigen::VectorXd rA;
+      // (S + U C U^T)^-1 b = S^-1 b - S^-1 U (C^-1 + U^T S^-1 U)^-1 U^T S^-1 b with a
+      // factorisation of S_AA; S + U C U^T is then positive definite too (C > 0)
+      const auto woodbury = [&](const auto &cholesky) {
+        const Eigen::VectorXd y = cholesky.solve(rhs);
+        rA                      = y;
+        if (!c.empty())
+          {
+            const Eigen::MatrixXd Z       = cholesky.solve(U);
+            Eigen::MatrixXd       capital = U.transpose() * Z;
+            for (std::size_t w = 0; w < c.size(); ++w)
+              capital(w, w) += 1.0 / c[w];
+            rA -= Z * capital.ldlt().solve(U.transpose() * y);
+          }
+      };
+      bool factorised = false;
+      if (m >= supernodal_minimum)
         {
-          // (S + U C U^T)^-1 b = S^-1 b - S^-1 U (C^-1 + U^T S^-1 U)^-1 U^T S^-1 b;
-          // S + U C U^T is then positive definite too (C > 0)
-          const Eigen::VectorXd y = cholesky.solve(rhs);
-          rA                      = y;
-          if (!c.empty())
-            {
-              const Eigen::MatrixXd Z       = cholesky.solve(U);
-              Eigen::MatrixXd       capital = U.transpose() * Z;
-              for (std::size_t w = 0; w < c.size(); ++w)
-                capital(w, w) += 1.0 / c[w];
-              rA -= Z * capital.ldlt().solve(U.transpose() * y);
-            }
+          // CHOLMOD's supernodal LL^T: a body's contacts couple densely (its
+          // compliance block), so S_AA is made of dense cliques, which the supernodes
+          // factorise with BLAS 3 (bench_contact's 5640 contacts: 1.7x faster than
+          // Eigen's simplicial LDL^T; with single-threaded BLAS the whole solve took
+          // 0.18 s against 0.35 s). AMD ordering only (the default strategy would also
+          // try METIS where the fill is high); a non-positive pivot is an answer here
+          // (the dependent-rows branch below), not an error to print
+          Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholesky;
+          cholesky.cholmod().print              = 0;
+          cholesky.cholmod().nmethods           = 1;
+          cholesky.cholmod().method[0].ordering = CHOLMOD_AMD;
+          cholesky.compute(SAA);
+          factorised = cholesky.info() == Eigen::Success;
+          if (factorised)
+            woodbury(cholesky);
         }
       else
+        {
+          // small sets: the simplicial LDL^T, whose set-up costs less (CHOLMOD's
+          // analysis made the ~700 contacts of level 1 at N_p = 256 1.5x slower)
+          const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(SAA);
+          factorised =
+              cholesky.info() == Eigen::Success && (cholesky.vectorD().array() > 0).all();
+          if (factorised)
+            woodbury(cholesky);
+        }
+      if (!factorised)
         {
           // S_AA singular (dependent constraints that only the walls' terms tie): the
           // block written out, as the definition
@@ -136,6 +185,7 @@ namespace softgrain
                   U.transpose();
               UCU = dense.sparseView();
             }
+          // (SAA holds the lower triangle only, which is all that LDL^T reads)
           const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
           Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
           if (full.info() != Eigen::Success || (full.vectorD().array() <= 0).any())

@@ -13,7 +13,8 @@ namespace softgrain
   ///
   /// First the primal-dual active set method (Hintermueller, Ito, Kunisch): guess the
   /// contacts that carry an impulse (r_n - u_n / N_ii > 0), solve N_AA r_A = -q_A by a
-  /// sparse Cholesky factorisation, repeat until the set does not change or the iterate
+  /// sparse Cholesky factorisation (CHOLMOD's supernodal LL^T from 1500 contacts on,
+  /// Eigen's simplicial LDL^T below), repeat until the set does not change or the iterate
   /// meets the tolerance. Exact where it settles, in a few iterations from a warm start,
   /// independently of the conditioning that slows Gauss-Seidel (many nodes of one body
   /// pair share its rigid-body compliance). N is not an M-matrix, so the set can cycle:
