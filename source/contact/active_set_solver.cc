@@ -211,6 +211,10 @@ namespace softgrain
     bool            pdas_converged = false;
     Eigen::VectorXd best           = rn.cwiseMax(0.0);
     double          best_error     = error_of(best);
+    // the sets tried: one that comes back is a cycle, which the iteration would only
+    // repeat up to max_iterations (at N_p = 64, P/E ~0.01: sets of period 3 from the
+    // 7th iteration on, 30 factorisations before the primal method took 4)
+    std::vector<std::vector<char>> tried{active};
     for (unsigned int k = 1; k <= max_iterations; ++k)
       {
         result.iterations = k;
@@ -239,6 +243,9 @@ namespace softgrain
             best_error = error;
             best       = rn.cwiseMax(0.0);
           }
+        if (std::find(tried.begin(), tried.end(), active) != tried.end())
+          break;
+        tried.push_back(active);
       }
 
     // 2. where it did not settle (or settled above the tolerance): a primal feasible

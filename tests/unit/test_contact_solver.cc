@@ -449,6 +449,37 @@ TEST(ActiveSet, DegenerateContactEndsOnTheToleranceAndThePrimalMethodAgrees)
     }
 }
 
+// A primal-dual cycle (the SPD example of Kunisch and Rendl, SIAM J. Optim. 2003, on
+// which the primal-dual active set method cycles from a cold start): the cycle is
+// detected when a set comes back, and the primal method takes over at once instead of
+// after max_iterations factorisations; the answer is the LCP's solution.
+TEST(ActiveSet, CycleIsLeftWhenASetComesBack)
+{
+  Eigen::MatrixXd W       = Eigen::MatrixXd::Identity(6, 6);
+  const double    N[3][3] = {{4, 5, -5}, {5, 9, -5}, {-5, -5, 7}};
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      W(2 * i, 2 * j) = N[i][j];
+  FrictionContactProblem problem;
+  problem.n_contacts = 3;
+  problem.W          = W.sparseView();
+  problem.q.resize(6);
+  problem.q << 2, 0, 1, 0, -3, 0;
+  problem.mu = Eigen::VectorXd::Zero(3);
+
+  Eigen::VectorXd r_lemke, u_lemke;
+  ASSERT_TRUE(solve_contact_lemke(problem, r_lemke, u_lemke));
+  Eigen::VectorXd r, u;
+  const auto      result = ActiveSetSolver::solve(problem, r, u, 1e-12, 30);
+  ASSERT_TRUE(result.converged);
+  EXPECT_LT(result.error, 1e-13);
+  EXPECT_LT((r - r_lemke).norm(), 1e-12 * r_lemke.norm());
+  // it did cycle (the primal method was needed), and the primal-dual part tried each
+  // of the 2^3 sets at most once instead of going on to 30
+  EXPECT_GT(result.primal_iterations, 0u);
+  EXPECT_LE(result.iterations - result.primal_iterations, 8u);
+}
+
 // The frictionless active set method on random SPD problems with wall terms: the exact
 // LCP solution (natural-map error at round-off, the same impulses as Lemke) in a few
 // iterations, and the same by the primal method alone; with friction it declines.

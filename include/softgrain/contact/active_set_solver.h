@@ -23,10 +23,10 @@ namespace softgrain
   /// may have been the round-off flip of a degenerate contact, r_n = u_n = 0 in the
   /// solution, in and out of the set: the tolerance test now ends those).
   ///
-  /// Where it has not settled after @p max_iterations, a primal feasible active set
-  /// method (Lawson-Hanson) starts from its best iterate: every iterate is >= 0 and
-  /// minimises the energy on its set, the energy falls from set to set, so it ends in
-  /// finitely many steps.
+  /// Where its set comes back (a cycle) or it has not settled after @p max_iterations,
+  /// a primal feasible active set method (Lawson-Hanson) starts from its best iterate:
+  /// every iterate is >= 0 and minimises the energy on its set, the energy falls from set
+  /// to set, so it ends in finitely many steps.
   class ActiveSetSolver
   {
   public:
