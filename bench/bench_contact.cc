@@ -89,16 +89,23 @@ main(int argc, char **argv)
 
   std::printf(
       "\n# frictionless active set, synthetic packings of G x G bodies, best of 3 "
-      "runs; one factorisation of the whole normal block S (ordering included) "
+      "runs: sets solved, factorisations, error, distance to the known solution "
+      "and time from r = 0; the same for the next problem (q perturbed by 30 %%) from "
+      "this "
+      "solution; one factorisation of the whole normal block S (ordering included) "
       "by Eigen's simplicial LDL^T and by CHOLMOD's supernodal LL^T\n");
-  std::printf("%4s %8s %10s %8s %12s %12s %12s %14s %14s\n",
+  std::printf("%4s %8s %10s %6s %8s %12s %12s %12s %6s %8s %12s %14s %14s\n",
               "G",
               "contacts",
               "nnz(S)",
+              "sets",
               "factors",
               "error",
               "|r-r*|/|r*|",
               "solve_s",
+              "sets",
+              "factors",
+              "warm_s",
               "simplicial_s",
               "supernodal_s");
   for (const unsigned int G : {6u, 8u, 10u, 12u, 16u})
@@ -167,6 +174,25 @@ main(int argc, char **argv)
               difference = (r - r_exact).norm() / r_exact.norm();
             }
         }
+      // the next step's problem: q perturbed by 30 % of its size, solved from this
+      // answer (the integrator's warm start); most of the set stays, a few contacts
+      // change, which the factorisation's updates take
+      FrictionContactProblem next = problem;
+      for (unsigned int i = 0; i < nc; ++i)
+        next.q(2 * i) += 0.3 * std::abs(problem.q(2 * i)) * (2 * uniform(random) - 1);
+      ActiveSetSolver::Result warm;
+      double                  warm_seconds = 1e300;
+      for (int repeat = 0; repeat < 3; ++repeat)
+        {
+          Eigen::VectorXd r = r_exact, u;
+          dealii::Timer   timer;
+          warm         = ActiveSetSolver::solve(next, r, u, 1e-10);
+          warm_seconds = std::min(warm_seconds, timer.wall_time());
+          if (!warm.converged)
+            std::printf("# G = %u: the warm solve did not converge (error %.3e)\n",
+                        G,
+                        warm.error);
+        }
       Eigen::SparseMatrix<double> S(nc, nc);
       {
         std::vector<Eigen::Triplet<double>> normal;
@@ -189,16 +215,21 @@ main(int argc, char **argv)
           llt.compute(S);
           supernodal = std::min(supernodal, timer.wall_time());
         }
-      std::printf("%4u %8u %10ld %8u %12.3e %12.3e %12.4f %14.4f %14.4f\n",
-                  G,
-                  nc,
-                  long(S.nonZeros()),
-                  best.iterations,
-                  best.error,
-                  difference,
-                  seconds,
-                  simplicial,
-                  supernodal);
+      std::printf(
+          "%4u %8u %10ld %6u %8u %12.3e %12.3e %12.4f %6u %8u %12.4f %14.4f %14.4f\n",
+          G,
+          nc,
+          long(S.nonZeros()),
+          best.iterations,
+          best.factorisations,
+          best.error,
+          difference,
+          seconds,
+          warm.iterations,
+          warm.factorisations,
+          warm_seconds,
+          simplicial,
+          supernodal);
     }
 
   std::printf(

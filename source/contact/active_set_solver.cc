@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace softgrain
@@ -15,6 +16,393 @@ namespace softgrain
   {
     /// the size of N_AA from which CHOLMOD's supernodal factorisation is used
     constexpr long supernodal_minimum = 1500;
+
+    using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+    using Walls          = std::vector<FrictionContactProblem::RankOneTerm>;
+
+    /// The solutions x of N_AA x_A = -q_A (zero off A) for the sets A of one solve,
+    /// N = S + U C U^T (S sparse, the walls' rank-one terms U C U^T kept as factors).
+    ///
+    /// Successive sets differ in a few contacts, while a factorisation of a set of
+    /// ~4000 contacts costs ~0.05 s (at N_p = 256, P/E ~0.3, a solve took 12-14 of
+    /// them). So S_BB of one base set B is factorised, and a set A = B - D + E is
+    /// solved by a capacitance (Schur complement) system on the changes: E's columns
+    /// bordered onto S_BB, D's impulses pinned to zero by multipliers, the walls'
+    /// terms as in Woodbury's formula. Its size is |E| + |D| + walls; each contact
+    /// costs one solve with the factor, once per base. A set too far from the base
+    /// becomes the new base.
+    class SetSolutions
+    {
+    public:
+      SetSolutions(const RowMajorMatrix &S, const Walls &walls, const Eigen::VectorXd &q)
+          : S(S)
+          , q(q)
+          , nc(q.size())
+          , base_index(nc, -1)
+          , column_of(nc, -1)
+          , change_index(nc, -1)
+      {
+        for (const auto &term : walls)
+          if (term.coefficient > 0)
+            this->walls.push_back(&term);
+      }
+
+      /// false where N_AA is not numerically positive definite
+      bool
+      solve(const std::vector<char> &active, Eigen::VectorXd &x)
+      {
+        x.setZero(nc);
+        std::vector<int> members;
+        for (unsigned int i = 0; i < nc; ++i)
+          if (active[i])
+            members.push_back(i);
+        if (members.empty())
+          return true;
+        if (has_base && changes_from_base(active) <= change_limit() &&
+            solve_on_base(active, x, true))
+          return true;
+        if (factorise(members) && solve_on_base(active, x, false))
+          return true;
+        return solve_directly(members, x);
+      }
+
+      unsigned int factorisations = 0; ///< of S_BB (or N_AA where S_AA is singular)
+
+    private:
+      const RowMajorMatrix                                    &S;
+      std::vector<const FrictionContactProblem::RankOneTerm *> walls;
+      const Eigen::VectorXd                                   &q;
+      const unsigned int                                       nc;
+
+      // the base B: its members, their positions, the factor of S_BB
+      bool             has_base = false;
+      std::vector<int> base_members;
+      std::vector<int> base_index;
+      std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>> llt;
+      std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>       ldlt;
+      Eigen::VectorXd y0;      // S_BB^-1 (-q_B)
+      Eigen::MatrixXd Z_walls; // S_BB^-1 U_B
+      // S_BB^-1 v_j for the contacts j met since the base (v_j: column j of S on B for
+      // a contact outside B, the unit vector of j for one in B)
+      std::vector<int> column_of;
+      Eigen::MatrixXd  Z;
+      long             n_columns = 0;
+      // this set's changes E (outside B) and D (in B, not active), in that order
+      std::vector<int> changes;
+      std::vector<int> change_index;
+      long             n_entering = 0;
+
+      long
+      change_limit() const
+      {
+        // a new column costs a forward and backward solve, the capacitance system
+        // its size cubed: beyond this, a new factorisation is cheaper
+        return std::max<long>(16, long(base_members.size()) / 32);
+      }
+
+      long
+      changes_from_base(const std::vector<char> &active)
+      {
+        for (const int j : changes)
+          change_index[j] = -1;
+        changes.clear();
+        for (unsigned int i = 0; i < nc; ++i)
+          if (active[i] && base_index[i] < 0)
+            changes.push_back(i);
+        n_entering = changes.size();
+        for (const int i : base_members)
+          if (!active[i])
+            changes.push_back(i);
+        for (std::size_t a = 0; a < changes.size(); ++a)
+          change_index[changes[a]] = a;
+        return changes.size();
+      }
+
+      template <typename Matrix>
+      Matrix
+      solve_with_factor(const Matrix &b) const
+      {
+        if (llt)
+          return llt->solve(b);
+        return ldlt->solve(b);
+      }
+
+      // S_BB's lower triangle, column by column: S is symmetric, so its row i (sorted)
+      // is column i, and the renumbering keeps the order
+      static void
+      lower_triangle(const RowMajorMatrix   &S,
+                     const std::vector<int> &members,
+                     const std::vector<int> &index,
+                     std::vector<int>       &outer,
+                     std::vector<int>       &inner,
+                     std::vector<double>    &values)
+      {
+        const long m = members.size();
+        outer.assign(m + 1, 0);
+        inner.clear();
+        values.clear();
+        for (long a = 0; a < m; ++a)
+          {
+            for (RowMajorMatrix::InnerIterator it(S, members[a]); it; ++it)
+              if (index[it.col()] >= a)
+                {
+                  inner.push_back(index[it.col()]);
+                  values.push_back(it.value());
+                }
+            outer[a + 1] = inner.size();
+          }
+      }
+
+      bool
+      factorise(const std::vector<int> &members)
+      {
+        has_base = false;
+        for (const int i : base_members)
+          base_index[i] = -1;
+        std::fill(column_of.begin(), column_of.end(), -1);
+        n_columns = 0;
+        for (const int j : changes)
+          change_index[j] = -1;
+        changes.clear();
+        n_entering   = 0;
+        base_members = members;
+        for (std::size_t a = 0; a < members.size(); ++a)
+          base_index[members[a]] = a;
+        const long          m = members.size();
+        std::vector<int>    outer, inner;
+        std::vector<double> values;
+        lower_triangle(S, members, base_index, outer, inner, values);
+        const Eigen::Map<const Eigen::SparseMatrix<double>> SBB(
+            m, m, inner.size(), outer.data(), inner.data(), values.data());
+        ++factorisations;
+        llt.reset();
+        ldlt.reset();
+        if (m >= supernodal_minimum)
+          {
+            // CHOLMOD's supernodal LL^T: a body's contacts couple densely (its
+            // compliance block), so S_BB is made of dense cliques, which the supernodes
+            // factorise with BLAS 3 (bench_contact's 5640 contacts: 1.7x faster than
+            // Eigen's simplicial LDL^T). AMD ordering only (the default strategy would
+            // also try METIS where the fill is high); a non-positive pivot is an answer
+            // here (the dependent-rows branch), not an error to print
+            llt = std::make_unique<
+                Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>>();
+            llt->cholmod().print              = 0;
+            llt->cholmod().nmethods           = 1;
+            llt->cholmod().method[0].ordering = CHOLMOD_AMD;
+            llt->compute(SBB);
+            if (llt->info() != Eigen::Success)
+              {
+                llt.reset();
+                return false;
+              }
+          }
+        else
+          {
+            // small sets: the simplicial LDL^T, whose set-up costs less (CHOLMOD's
+            // analysis made the ~700 contacts of level 1 at N_p = 256 1.5x slower)
+            ldlt =
+                std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(SBB);
+            if (ldlt->info() != Eigen::Success || (ldlt->vectorD().array() <= 0).any())
+              {
+                ldlt.reset();
+                return false;
+              }
+          }
+        Eigen::VectorXd b(m);
+        for (long a = 0; a < m; ++a)
+          b(a) = -q(members[a]);
+        y0                = solve_with_factor(b);
+        Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
+        for (std::size_t w = 0; w < walls.size(); ++w)
+          for (const unsigned int i : walls[w]->contacts)
+            if (base_index[i] >= 0)
+              U(base_index[i], w) += 1;
+        Z_walls  = walls.empty() ? Eigen::MatrixXd(m, 0) : solve_with_factor(U);
+        Z        = Eigen::MatrixXd(m, std::min<long>(2 * change_limit(), nc));
+        has_base = true;
+        return true;
+      }
+
+      // x on the set of the last changes_from_base() (or the base itself); false
+      // where the capacitance system is singular, or, with @p check, where its answer
+      // misses N_AA x_A = -q_A by more than round-off
+      bool
+      solve_on_base(const std::vector<char> &active, Eigen::VectorXd &x, const bool check)
+      {
+        const long m         = base_members.size();
+        const long n_walls   = walls.size();
+        const long n_changes = changes.size();
+        // S_BB^-1 v_j for the changes not met since the base, in one block solve
+        std::vector<int> missing;
+        for (const int j : changes)
+          if (column_of[j] < 0)
+            missing.push_back(j);
+        if (!missing.empty())
+          {
+            Eigen::MatrixXd V = Eigen::MatrixXd::Zero(m, missing.size());
+            for (std::size_t c = 0; c < missing.size(); ++c)
+              {
+                const int j = missing[c];
+                if (base_index[j] >= 0)
+                  V(base_index[j], c) = 1;
+                else
+                  for (RowMajorMatrix::InnerIterator it(S, j); it; ++it)
+                    if (base_index[it.col()] >= 0)
+                      V(base_index[it.col()], c) = it.value();
+              }
+            const Eigen::MatrixXd solved = solve_with_factor(V);
+            if (n_columns + long(missing.size()) > Z.cols())
+              Z.conservativeResize(
+                  m, std::max<long>(2 * Z.cols(), n_columns + missing.size()));
+            for (std::size_t c = 0; c < missing.size(); ++c)
+              {
+                Z.col(n_columns)      = solved.col(c);
+                column_of[missing[c]] = n_columns++;
+              }
+          }
+        // the capacitance system on (x_E, wall impulses, multipliers of D):
+        // [M - V^T S_BB^-1 V] z = [-q_E; 0; 0] - V^T y0, with M holding S_EE, the
+        // walls' incidence on E and -1/c_w
+        const long k         = n_changes + n_walls;
+        const auto column_at = [&](const long a) -> Eigen::Ref<const Eigen::VectorXd> {
+          if (a >= n_entering && a < n_entering + n_walls)
+            return Z_walls.col(a - n_entering);
+          const int j = changes[a < n_entering ? a : a - n_walls];
+          return Z.col(column_of[j]);
+        };
+        Eigen::MatrixXd capacitance = Eigen::MatrixXd::Zero(k, k);
+        Eigen::VectorXd rhs         = Eigen::VectorXd::Zero(k);
+        for (long a = 0; a < n_entering; ++a)
+          {
+            rhs(a) = -q(changes[a]);
+            for (RowMajorMatrix::InnerIterator it(S, changes[a]); it; ++it)
+              if (change_index[it.col()] >= 0 && change_index[it.col()] < n_entering)
+                capacitance(a, change_index[it.col()]) = it.value();
+          }
+        for (long w = 0; w < n_walls; ++w)
+          {
+            capacitance(n_entering + w, n_entering + w) = -1.0 / walls[w]->coefficient;
+            for (const unsigned int i : walls[w]->contacts)
+              if (change_index[i] >= 0 && change_index[i] < n_entering)
+                {
+                  capacitance(change_index[i], n_entering + w) += 1;
+                  capacitance(n_entering + w, change_index[i]) += 1;
+                }
+          }
+        for (long b = 0; b < k; ++b)
+          {
+            const auto zb = column_at(b);
+            for (long a = 0; a < k; ++a)
+              capacitance(a, b) -= border_dot_ordered(a, zb);
+          }
+        for (long a = 0; a < k; ++a)
+          rhs(a) -= border_dot_ordered(a, y0);
+        const Eigen::PartialPivLU<Eigen::MatrixXd> lu(capacitance);
+        const Eigen::VectorXd                      z = lu.solve(rhs);
+        if (!z.allFinite())
+          return false;
+        Eigen::VectorXd xB = y0;
+        for (long a = 0; a < k; ++a)
+          xB -= z(a) * column_at(a);
+        for (long a = 0; a < m; ++a)
+          x(base_members[a]) = active[base_members[a]] ? xB(a) : 0.0;
+        for (long a = 0; a < n_entering; ++a)
+          x(changes[a]) = z(a);
+        if (!check)
+          return true;
+        // the capacitance system can be ill-conditioned where the factor is not: the
+        // residual on A decides, and a new base is the remedy
+        double                residual = 0, size = 0;
+        const Eigen::VectorXd Nx = apply_N(x);
+        for (unsigned int i = 0; i < nc; ++i)
+          if (active[i])
+            {
+              residual = std::max(residual, std::abs(Nx(i) + q(i)));
+              size     = std::max(size, std::abs(q(i)));
+            }
+        return residual <= 1e-9 * size;
+      }
+
+      // the border column a in the order entering, walls, leaving
+      double
+      border_dot_ordered(const long a, const Eigen::Ref<const Eigen::VectorXd> &y) const
+      {
+        const long n_walls = walls.size();
+        if (a < n_entering)
+          {
+            double sum = 0;
+            for (RowMajorMatrix::InnerIterator it(S, changes[a]); it; ++it)
+              if (base_index[it.col()] >= 0)
+                sum += it.value() * y(base_index[it.col()]);
+            return sum;
+          }
+        if (a < n_entering + n_walls)
+          {
+            double sum = 0;
+            for (const unsigned int i : walls[a - n_entering]->contacts)
+              if (base_index[i] >= 0)
+                sum += y(base_index[i]);
+            return sum;
+          }
+        return y(base_index[changes[a - n_walls]]);
+      }
+
+      Eigen::VectorXd
+      apply_N(const Eigen::VectorXd &x) const
+      {
+        Eigen::VectorXd y = S * x;
+        for (const auto *term : walls)
+          {
+            double sum = 0;
+            for (const unsigned int i : term->contacts)
+              sum += x(i);
+            for (const unsigned int i : term->contacts)
+              y(i) += term->coefficient * sum;
+          }
+        return y;
+      }
+
+      // S_AA singular (dependent constraints that only the walls' terms tie): N_AA
+      // written out, as the definition
+      bool
+      solve_directly(const std::vector<int> &members, Eigen::VectorXd &x)
+      {
+        const long       m = members.size();
+        std::vector<int> index(nc, -1);
+        for (long a = 0; a < m; ++a)
+          index[members[a]] = a;
+        std::vector<int>    outer, inner;
+        std::vector<double> values;
+        lower_triangle(S, members, index, outer, inner, values);
+        const Eigen::Map<const Eigen::SparseMatrix<double>> SAA(
+            m, m, inner.size(), outer.data(), inner.data(), values.data());
+        Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
+        Eigen::VectorXd c(walls.size());
+        for (std::size_t w = 0; w < walls.size(); ++w)
+          {
+            c(w) = walls[w]->coefficient;
+            for (const unsigned int i : walls[w]->contacts)
+              if (index[i] >= 0)
+                U(index[i], w) += 1;
+          }
+        const Eigen::MatrixXd       dense = U * c.asDiagonal() * U.transpose();
+        Eigen::SparseMatrix<double> UCU   = dense.sparseView();
+        // (SAA holds the lower triangle only, which is all that LDL^T reads)
+        const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
+        ++factorisations;
+        if (full.info() != Eigen::Success || (full.vectorD().array() <= 0).any())
+          return false;
+        Eigen::VectorXd rhs(m);
+        for (long a = 0; a < m; ++a)
+          rhs(a) = -q(members[a]);
+        const Eigen::VectorXd rA = full.solve(rhs);
+        for (long a = 0; a < m; ++a)
+          x(members[a]) = rA(a);
+        return true;
+      }
+    };
   } // namespace
 
   ActiveSetSolver::Result
@@ -40,16 +428,23 @@ namespace softgrain
     // sparse), e_w the indicator of the contacts on wall w. The wall terms are kept
     // as rank-one factors (Woodbury) rather than written out: a wall with m contacts
     // would add m^2 entries (1.3 GB at N_p = 256 from the deposit)
-    std::vector<Eigen::Triplet<double>> entries;
+    // (W's rows are sorted, so S's are: built in place, without triplets to sort)
+    std::vector<int>    S_outer(nc + 1, 0), S_inner;
+    std::vector<double> S_values;
+    S_inner.reserve(problem.W.nonZeros() / 3);
+    S_values.reserve(problem.W.nonZeros() / 3);
     for (unsigned int i = 0; i < nc; ++i)
-      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(problem.W,
-                                                                          2 * i);
-           it;
-           ++it)
-        if (it.col() % 2 == 0)
-          entries.emplace_back(i, it.col() / 2, it.value());
-    Eigen::SparseMatrix<double, Eigen::RowMajor> S(nc, nc);
-    S.setFromTriplets(entries.begin(), entries.end());
+      {
+        for (RowMajorMatrix::InnerIterator it(problem.W, 2 * i); it; ++it)
+          if (it.col() % 2 == 0)
+            {
+              S_inner.push_back(it.col() / 2);
+              S_values.push_back(it.value());
+            }
+        S_outer[i + 1] = S_inner.size();
+      }
+    const RowMajorMatrix S = Eigen::Map<const RowMajorMatrix>(
+        nc, nc, S_inner.size(), S_outer.data(), S_inner.data(), S_values.data());
     const auto &walls   = problem.rank_one;
     const auto  N_times = [&](const Eigen::VectorXd &x) {
       Eigen::VectorXd y = S * x;
@@ -77,124 +472,9 @@ namespace softgrain
 
     // r_A solving N_AA r_A = -q_A on the contacts with @p active set (others zero);
     // false where N_AA is not numerically positive definite
-    const auto solve_on = [&](const std::vector<char> &active, Eigen::VectorXd &x) {
-      std::vector<int> index(nc, -1), members;
-      for (unsigned int i = 0; i < nc; ++i)
-        if (active[i])
-          {
-            index[i] = members.size();
-            members.push_back(i);
-          }
-      x.setZero(nc);
-      if (members.empty())
-        return true;
-      const long m = members.size();
-      // S_AA's lower triangle, column by column: S is symmetric, so its row i (sorted)
-      // is column i, and the renumbering keeps the order
-      std::vector<int>    outer(m + 1, 0), inner;
-      std::vector<double> values;
-      inner.reserve(S.nonZeros() / 2 + nc);
-      values.reserve(S.nonZeros() / 2 + nc);
-      for (long a = 0; a < m; ++a)
-        {
-          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(S,
-                                                                              members[a]);
-               it;
-               ++it)
-            if (index[it.col()] >= a)
-              {
-                inner.push_back(index[it.col()]);
-                values.push_back(it.value());
-              }
-          outer[a + 1] = inner.size();
-        }
-      // U: one column per wall with active contacts, C = diag(c_w)
-      std::vector<double> c;
-      Eigen::MatrixXd     U = Eigen::MatrixXd::Zero(m, walls.size());
-      for (const auto &term : walls)
-        {
-          bool any = false;
-          for (const unsigned int i : term.contacts)
-            if (index[i] >= 0)
-              {
-                U(index[i], c.size()) = 1;
-                any                   = true;
-              }
-          if (any)
-            c.push_back(term.coefficient);
-        }
-      U.conservativeResize(m, c.size());
-      const Eigen::Map<const Eigen::SparseMatrix<double>> SAA(
-          m, m, inner.size(), outer.data(), inner.data(), values.data());
-      Eigen::VectorXd rhs(m);
-      for (long a = 0; a < m; ++a)
-        rhs(a) = -q(members[a]);
-      Eigen::VectorXd rA;
-      // (S + U C U^T)^-1 b = S^-1 b - S^-1 U (C^-1 + U^T S^-1 U)^-1 U^T S^-1 b with a
-      // factorisation of S_AA; S + U C U^T is then positive definite too (C > 0)
-      const auto woodbury = [&](const auto &cholesky) {
-        const Eigen::VectorXd y = cholesky.solve(rhs);
-        rA                      = y;
-        if (!c.empty())
-          {
-            const Eigen::MatrixXd Z       = cholesky.solve(U);
-            Eigen::MatrixXd       capital = U.transpose() * Z;
-            for (std::size_t w = 0; w < c.size(); ++w)
-              capital(w, w) += 1.0 / c[w];
-            rA -= Z * capital.ldlt().solve(U.transpose() * y);
-          }
-      };
-      bool factorised = false;
-      if (m >= supernodal_minimum)
-        {
-          // CHOLMOD's supernodal LL^T: a body's contacts couple densely (its
-          // compliance block), so S_AA is made of dense cliques, which the supernodes
-          // factorise with BLAS 3 (bench_contact's 5640 contacts: 1.7x faster than
-          // Eigen's simplicial LDL^T; with single-threaded BLAS the whole solve took
-          // 0.18 s against 0.35 s). AMD ordering only (the default strategy would also
-          // try METIS where the fill is high); a non-positive pivot is an answer here
-          // (the dependent-rows branch below), not an error to print
-          Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholesky;
-          cholesky.cholmod().print              = 0;
-          cholesky.cholmod().nmethods           = 1;
-          cholesky.cholmod().method[0].ordering = CHOLMOD_AMD;
-          cholesky.compute(SAA);
-          factorised = cholesky.info() == Eigen::Success;
-          if (factorised)
-            woodbury(cholesky);
-        }
-      else
-        {
-          // small sets: the simplicial LDL^T, whose set-up costs less (CHOLMOD's
-          // analysis made the ~700 contacts of level 1 at N_p = 256 1.5x slower)
-          const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(SAA);
-          factorised =
-              cholesky.info() == Eigen::Success && (cholesky.vectorD().array() > 0).all();
-          if (factorised)
-            woodbury(cholesky);
-        }
-      if (!factorised)
-        {
-          // S_AA singular (dependent constraints that only the walls' terms tie): the
-          // block written out, as the definition
-          Eigen::SparseMatrix<double> UCU(m, m);
-          if (!c.empty())
-            {
-              Eigen::MatrixXd dense =
-                  U * Eigen::VectorXd::Map(c.data(), c.size()).asDiagonal() *
-                  U.transpose();
-              UCU = dense.sparseView();
-            }
-          // (SAA holds the lower triangle only, which is all that LDL^T reads)
-          const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
-          Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
-          if (full.info() != Eigen::Success || (full.vectorD().array() <= 0).any())
-            return false;
-          rA = full.solve(rhs);
-        }
-      for (long a = 0; a < m; ++a)
-        x(members[a]) = rA(a);
-      return true;
+    SetSolutions sets(S, walls, q);
+    const auto   solve_on = [&](const std::vector<char> &active, Eigen::VectorXd &x) {
+      return sets.solve(active, x);
     };
     const auto error_of = [&](const Eigen::VectorXd &x) {
       Eigen::VectorXd full_r = Eigen::VectorXd::Zero(2 * nc);
@@ -211,6 +491,9 @@ namespace softgrain
     bool            pdas_converged = false;
     Eigen::VectorXd best           = rn.cwiseMax(0.0);
     double          best_error     = error_of(best);
+    // error_of(rn) where known (-1: not), so that the test after the loop does not
+    // measure it again
+    double rn_error = -1;
     // the sets tried: one that comes back is a cycle, which the iteration would only
     // repeat up to max_iterations (at N_p = 64, P/E ~0.01: sets of period 3 from the
     // 7th iteration on, 30 factorisations before the primal method took 4)
@@ -219,12 +502,16 @@ namespace softgrain
       {
         result.iterations = k;
         if (!solve_on(active, rn))
-          break;
+          {
+            rn_error = -1;
+            break;
+          }
         un = N_times(rn) + q;
         // an iterate within the tolerance ends it even where the next set would differ:
         // at a degenerate contact (r_n = u_n = 0 in the solution) round-off in r_n and
         // u_n flips the contact in and out of the set for ever
         const double error = error_of(rn);
+        rn_error           = error;
         if (error <= tolerance)
           {
             pdas_converged = true;
@@ -254,11 +541,13 @@ namespace softgrain
     // falls strictly from set to set, so no set comes back and the method ends; it adds
     // all contacts that approach (u_n < 0) at once and drops, by a step back, those whose
     // impulse would turn negative
-    if (pdas_converged && error_of(rn) <= tolerance)
+    if (rn_error < 0)
+      rn_error = error_of(rn);
+    if (pdas_converged && rn_error <= tolerance)
       result.converged = true;
     else
       {
-        if (pdas_converged || error_of(rn) < best_error)
+        if (pdas_converged || rn_error < best_error)
           best = rn.cwiseMax(0.0);
         rn = best;
         std::vector<char> set(nc);
@@ -339,6 +628,7 @@ namespace softgrain
     u            = problem.velocity(r);
     result.error = natural_map_error(problem, r, u);
     result.converged &= result.error <= tolerance;
+    result.factorisations = sets.factorisations;
     return result;
   }
 } // namespace softgrain

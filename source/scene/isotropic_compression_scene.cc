@@ -262,6 +262,7 @@ namespace softgrain
                 row.contact_solves += report.contact_solves;
                 row.active_set_iterations += report.active_set_iterations;
                 row.primal_iterations += report.primal_iterations;
+                row.active_set_factorisations += report.active_set_factorisations;
                 if (!report.converged)
                   {
                     ++row.cuts;
@@ -329,9 +330,10 @@ namespace softgrain
                        << ", condensation " << row.condensation_seconds << ", detection "
                        << row.detection_seconds << ", contact " << row.contact_seconds
                        << ", nlgs sweeps " << row.nlgs_iterations << ", contact solves "
-                       << row.contact_solves << " (active set factorisations "
+                       << row.contact_solves << " (active set: sets "
                        << row.active_set_iterations << ", primal "
-                       << row.primal_iterations << ")" << std::endl;
+                       << row.primal_iterations << ", factorisations "
+                       << row.active_set_factorisations << ")" << std::endl;
               }
           }
         while (stage < P[l]);
@@ -514,6 +516,7 @@ namespace softgrain
                       "contact_solves",
                       "active_set_iterations",
                       "primal_iterations",
+                      "active_set_factorisations",
                       "steps",
                       "cuts",
                       "mass_shifts",
@@ -554,6 +557,7 @@ namespace softgrain
         table.set("contact_solves", row.contact_solves);
         table.set("active_set_iterations", row.active_set_iterations);
         table.set("primal_iterations", row.primal_iterations);
+        table.set("active_set_factorisations", row.active_set_factorisations);
         table.set("steps", row.steps);
         table.set("cuts", row.cuts);
         table.set("mass_shifts", row.mass_shifts);

@@ -1182,6 +1182,7 @@ namespace softgrain
                       ActiveSetSolver::solve(p, r_set, u_set, contact.tolerance);
                   report.active_set_iterations += set_result.iterations;
                   report.primal_iterations += set_result.primal_iterations;
+                  report.active_set_factorisations += set_result.factorisations;
                   const double error = set_result.error; // on p, at r_set
                   if (set_result.converged && error <= contact.tolerance)
                     {

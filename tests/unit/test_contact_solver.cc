@@ -480,6 +480,80 @@ TEST(ActiveSet, CycleIsLeftWhenASetComesBack)
   EXPECT_LE(result.iterations - result.primal_iterations, 8u);
 }
 
+// Sets that differ from the first by a few contacts are solved by updates of one
+// factorisation (a capacitance system on the changes, the walls' terms included), on a
+// problem of each factorisation's size (simplicial LDL^T below 1500 contacts, CHOLMOD's
+// supernodal LL^T above): the next problem's known solution differs from this one's in
+// 12 contacts, and from this one the method finds it exactly with a single
+// factorisation.
+TEST(ActiveSet, ChangedSetsAreSolvedByUpdatesOfOneFactorisation)
+{
+  for (const unsigned int nc : {300u, 1600u})
+    {
+      std::mt19937                           generator(nc);
+      std::uniform_real_distribution<double> uniform(0.0, 1.0);
+      // a sparse SPD W: normal rows banded (diagonally dominant, entries of both
+      // signs, so no M-matrix), tangent rows the identity
+      std::vector<Eigen::Triplet<double>> entries;
+      for (unsigned int i = 0; i < nc; ++i)
+        {
+          entries.emplace_back(2 * i, 2 * i, 4.0);
+          entries.emplace_back(2 * i + 1, 2 * i + 1, 1.0);
+          for (unsigned int j = i + 1; j < std::min(nc, i + 4); ++j)
+            {
+              const double value = uniform(generator) - 0.5;
+              entries.emplace_back(2 * i, 2 * j, value);
+              entries.emplace_back(2 * j, 2 * i, value);
+            }
+        }
+      FrictionContactProblem problem;
+      problem.n_contacts = nc;
+      problem.W.resize(2 * nc, 2 * nc);
+      problem.W.setFromTriplets(entries.begin(), entries.end());
+      problem.rank_one = {{20.0, {0, 7, 11, 12, 13, 40, 41}}, {0.5, {2, 3, 30, 31, 99}}};
+      problem.mu       = Eigen::VectorXd::Zero(nc);
+      // q from a known solution: r > 0 on the closed contacts, u > 0 on the open ones
+      const auto with_solution = [&](const Eigen::VectorXd &r, const Eigen::VectorXd &u) {
+        FrictionContactProblem p = problem;
+        p.q                      = Eigen::VectorXd::Zero(2 * nc);
+        p.q                      = u - p.velocity(r);
+        return p;
+      };
+      Eigen::VectorXd r_first = Eigen::VectorXd::Zero(2 * nc), u_first = r_first;
+      for (unsigned int i = 0; i < nc; ++i)
+        (uniform(generator) < 0.8 ? r_first : u_first)(2 * i) = 0.1 + uniform(generator);
+      // the next: 6 closed contacts open and 6 open ones close (some on the walls)
+      Eigen::VectorXd r_next = r_first, u_next = u_first;
+      unsigned int    opened = 0, closed = 0;
+      for (unsigned int i = 0; i < nc && (opened < 6 || closed < 6); i += 5)
+        if (r_first(2 * i) > 0 && opened < 6)
+          {
+            std::swap(r_next(2 * i), u_next(2 * i));
+            ++opened;
+          }
+        else if (u_first(2 * i) > 0 && closed < 6)
+          {
+            std::swap(r_next(2 * i), u_next(2 * i));
+            ++closed;
+          }
+      ASSERT_EQ(opened + closed, 12u);
+      const auto first = with_solution(r_first, u_first);
+      const auto next  = with_solution(r_next, u_next);
+
+      Eigen::VectorXd r, u;
+      const auto      cold = ActiveSetSolver::solve(first, r, u, 1e-13);
+      ASSERT_TRUE(cold.converged) << nc;
+      EXPECT_LT((r - r_first).norm(), 1e-12 * r_first.norm()) << nc;
+      const auto warm = ActiveSetSolver::solve(next, r, u, 1e-13);
+      ASSERT_TRUE(warm.converged) << nc;
+      EXPECT_LT((r - r_next).norm(), 1e-12 * r_next.norm()) << nc;
+      EXPECT_LT(natural_map_error(next, r, next.velocity(r)), 1e-13);
+      // more than one set, one factorisation: the others were updates
+      EXPECT_GE(warm.iterations, 2u) << nc;
+      EXPECT_EQ(warm.factorisations, 1u) << nc;
+    }
+}
+
 // The frictionless active set method on random SPD problems with wall terms: the exact
 // LCP solution (natural-map error at round-off, the same impulses as Lemke) in a few
 // iterations, and the same by the primal method alone; with friction it declines.
@@ -521,6 +595,8 @@ TEST(ActiveSet, FrictionlessProblemsSolvedExactlyAsByLemke)
       const auto primal = ActiveSetSolver::solve(problem, r_primal, u_primal, 1e-12, 0);
       ASSERT_TRUE(primal.converged) << "trial " << trial;
       EXPECT_EQ(primal.primal_iterations, primal.iterations);
+      // (each of its sets differs from the last in a few contacts: updates)
+      EXPECT_LT(primal.factorisations, primal.iterations);
       EXPECT_LT((r_primal - r_lemke).norm(), 1e-9 * (1 + r_lemke.norm()));
     }
   EXPECT_LE(most_iterations, 15u);

@@ -41,9 +41,11 @@ namespace softgrain
       unsigned int node_contacts = 0, newton_iterations = 0, nlgs_iterations = 0;
       unsigned int steps = 0, cuts = 0, mass_shifts = 0;
       /// contact solves of all attempted steps (cut ones and relinearisations too), and
-      /// the active set's factorisations of N_AA in them (all, and the primal method's)
-      unsigned int contact_solves = 0, active_set_iterations = 0, primal_iterations = 0;
-      double       nlgs_error = 0, seconds = 0;
+      /// the active set's sets solved in them (all, and the primal method's), and its
+      /// factorisations
+      unsigned int contact_solves = 0, active_set_iterations = 0, primal_iterations = 0,
+                   active_set_factorisations = 0;
+      double nlgs_error = 0, seconds = 0;
       double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
              detection_seconds = 0, contact_seconds = 0;
     };

@@ -99,9 +99,11 @@ namespace softgrain
       unsigned int most_kinetic_body       = 0;
       unsigned int contact_solves          = 0;
       unsigned int mass_shifts             = 0; ///< shifted factorisations (all bodies)
-      /// factorisations of N_AA by the frictionless active set methods, and those of
-      /// them by its primal (Lawson-Hanson) fallback
-      unsigned int active_set_iterations = 0, primal_iterations = 0;
+      /// sets solved by the frictionless active set methods, those of them by its
+      /// primal (Lawson-Hanson) fallback, and the factorisations they took (the others
+      /// were updates of a factorisation)
+      unsigned int active_set_iterations = 0, primal_iterations = 0,
+                   active_set_factorisations = 0;
       /// repetitions of the step with nodes that were not candidates at its start but
       /// penetrated by its end (a wall or a body moving further than detection foresaw)
       unsigned int repeats = 0;
@@ -123,6 +125,7 @@ namespace softgrain
         contact_solves += other.contact_solves;
         active_set_iterations += other.active_set_iterations;
         primal_iterations += other.primal_iterations;
+        active_set_factorisations += other.active_set_factorisations;
       }
     };
 
