@@ -210,8 +210,7 @@ main(int argc, char **argv)
           simplicial = std::min(simplicial, timer.wall_time());
           timer.restart();
           Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
-          llt.cholmod().nmethods           = 1;
-          llt.cholmod().method[0].ordering = CHOLMOD_AMD;
+          ActiveSetSolver::set_supernodal_options(llt.cholmod());
           llt.compute(S);
           supernodal = std::min(supernodal, timer.wall_time());
         }

@@ -66,6 +66,22 @@ namespace softgrain
         return solve_directly(members, x);
       }
 
+      /// N x (S x and the walls' terms)
+      Eigen::VectorXd
+      apply_N(const Eigen::VectorXd &x) const
+      {
+        Eigen::VectorXd y = S * x;
+        for (const auto *term : walls)
+          {
+            double sum = 0;
+            for (const unsigned int i : term->contacts)
+              sum += x(i);
+            for (const unsigned int i : term->contacts)
+              y(i) += term->coefficient * sum;
+          }
+        return y;
+      }
+
       unsigned int factorisations = 0; ///< of S_BB (or N_AA where S_AA is singular)
 
     private:
@@ -182,14 +198,11 @@ namespace softgrain
             // CHOLMOD's supernodal LL^T: a body's contacts couple densely (its
             // compliance block), so S_BB is made of dense cliques, which the supernodes
             // factorise with BLAS 3 (bench_contact's 5640 contacts: 1.7x faster than
-            // Eigen's simplicial LDL^T). AMD ordering only (the default strategy would
-            // also try METIS where the fill is high); a non-positive pivot is an answer
-            // here (the dependent-rows branch), not an error to print
+            // Eigen's simplicial LDL^T); a non-positive pivot goes to the
+            // dependent-rows branch
             llt = std::make_unique<
                 Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>>();
-            llt->cholmod().print              = 0;
-            llt->cholmod().nmethods           = 1;
-            llt->cholmod().method[0].ordering = CHOLMOD_AMD;
+            ActiveSetSolver::set_supernodal_options(llt->cholmod());
             llt->compute(SBB);
             if (llt->info() != Eigen::Success)
               {
@@ -348,21 +361,6 @@ namespace softgrain
         return y(base_index[changes[a - n_walls]]);
       }
 
-      Eigen::VectorXd
-      apply_N(const Eigen::VectorXd &x) const
-      {
-        Eigen::VectorXd y = S * x;
-        for (const auto *term : walls)
-          {
-            double sum = 0;
-            for (const unsigned int i : term->contacts)
-              sum += x(i);
-            for (const unsigned int i : term->contacts)
-              y(i) += term->coefficient * sum;
-          }
-        return y;
-      }
-
       // S_AA singular (dependent constraints that only the walls' terms tie): N_AA
       // written out, as the definition
       bool
@@ -405,6 +403,14 @@ namespace softgrain
     };
   } // namespace
 
+  void
+  ActiveSetSolver::set_supernodal_options(cholmod_common_struct &common)
+  {
+    common.print              = 0;
+    common.nmethods           = 1;
+    common.method[0].ordering = CHOLMOD_AMD;
+  }
+
   ActiveSetSolver::Result
   ActiveSetSolver::solve(const FrictionContactProblem &problem,
                          Eigen::VectorXd              &r,
@@ -445,19 +451,7 @@ namespace softgrain
       }
     const RowMajorMatrix S = Eigen::Map<const RowMajorMatrix>(
         nc, nc, S_inner.size(), S_outer.data(), S_inner.data(), S_values.data());
-    const auto &walls   = problem.rank_one;
-    const auto  N_times = [&](const Eigen::VectorXd &x) {
-      Eigen::VectorXd y = S * x;
-      for (const auto &term : walls)
-        {
-          double sum = 0;
-          for (const unsigned int i : term.contacts)
-            sum += x(i);
-          for (const unsigned int i : term.contacts)
-            y(i) += term.coefficient * sum;
-        }
-      return y;
-    };
+    const auto     &walls    = problem.rank_one;
     Eigen::VectorXd diagonal = S.diagonal();
     for (const auto &term : walls)
       for (const unsigned int i : term.contacts)
@@ -468,15 +462,17 @@ namespace softgrain
         q(i)  = problem.q(2 * i);
         rn(i) = std::max(r(2 * i), 0.0);
       }
-    Eigen::VectorXd un = N_times(rn) + q;
-
     // r_A solving N_AA r_A = -q_A on the contacts with @p active set (others zero);
     // false where N_AA is not numerically positive definite
     SetSolutions sets(S, walls, q);
     const auto   solve_on = [&](const std::vector<char> &active, Eigen::VectorXd &x) {
       return sets.solve(active, x);
     };
-    const auto error_of = [&](const Eigen::VectorXd &x) {
+    const auto N_times = [&](const Eigen::VectorXd &x) {
+      return sets.apply_N(x);
+    };
+    Eigen::VectorXd un       = N_times(rn) + q;
+    const auto      error_of = [&](const Eigen::VectorXd &x) {
       Eigen::VectorXd full_r = Eigen::VectorXd::Zero(2 * nc);
       for (unsigned int i = 0; i < nc; ++i)
         full_r(2 * i) = std::max(x(i), 0.0);

@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 
+struct cholmod_common_struct; // CHOLMOD's settings (cholmod.h)
+
 namespace softgrain
 {
   /// Active set methods for a frictionless problem (all mu = 0), i.e. the LCP
@@ -53,5 +55,12 @@ namespace softgrain
           Eigen::VectorXd              &u,
           double                        tolerance,
           unsigned int                  max_iterations = 30);
+
+    /// The settings of the supernodal factorisation: AMD ordering only (the default
+    /// strategy would also try METIS where the fill is high), nothing printed (a
+    /// non-positive pivot is an answer, not an error). Shared with bench_contact,
+    /// which times that factorisation alone.
+    static void
+    set_supernodal_options(cholmod_common_struct &common);
   };
 } // namespace softgrain
