@@ -397,7 +397,17 @@ namespace softgrain
           {
             Tensor<2, dim> P;
             Tensor<4, dim> A;
-            if (three_field)
+            if (!need_matrix) // the same P without A
+              {
+                if (three_field)
+                  {
+                    P = law.isochoric_stress(F[q]);
+                    NeoHookeanPlaneStrain::add_pressure_stress(F[q], p[q], P);
+                  }
+                else
+                  P = law.stress(F[q]);
+              }
+            else if (three_field)
               {
                 law.isochoric_stress_and_tangent(F[q], P, A);
                 NeoHookeanPlaneStrain::add_pressure_stress_and_tangent(F[q], p[q], P, A);

@@ -36,9 +36,10 @@ namespace softgrain
         "auto",
         dealii::Patterns::Selection("nlgs|lemke|auto"),
         "Contact solver in time steps: nlgs (non-linear Gauss-Seidel), lemke "
-        "(exact pivoting on the Stewart-Trinkle LCP, dense), auto (Lemke up "
-        "to 'Lemke maximum contacts'; beyond, the primal-dual active set method "
-        "if all contacts are frictionless; NLGS otherwise and where those fail). A "
+        "(exact pivoting on the Stewart-Trinkle LCP, dense), auto (frictionless: "
+        "the primal-dual active set method, then Lemke up to 'Lemke maximum "
+        "contacts' where it fails; frictional: Lemke up to that size; NLGS beyond "
+        "and where those fail). A "
         "body pressed by pressure-controlled walls makes W nearly rank-one "
         "per wall, where Gauss-Seidel converges very slowly.");
     prm.declare_entry("Lemke maximum contacts",

@@ -100,6 +100,34 @@ namespace softgrain
                                      I1 / 3.0 * F_iT[i][l] * F_iT[k][j]);
   }
 
+  Tensor<2, 2>
+  NeoHookeanPlaneStrain::isochoric_stress(const Tensor<2, 2> &F) const
+  {
+    const double       J     = determinant(F);
+    const Tensor<2, 2> F_iT  = transpose(invert(F));
+    const double       I1    = scalar_product(F, F) + 1.0;
+    const double       scale = mu * std::pow(J, -2.0 / 3.0);
+    return scale * (F - (I1 / 3.0) * F_iT);
+  }
+
+  void
+  NeoHookeanPlaneStrain::add_pressure_stress(const Tensor<2, 2> &F,
+                                             const double        p,
+                                             Tensor<2, 2>       &P)
+  {
+    const double       J    = determinant(F);
+    const Tensor<2, 2> F_iT = transpose(invert(F));
+    P += (p * J) * F_iT;
+  }
+
+  Tensor<2, 2>
+  NeoHookeanPlaneStrain::stress(const Tensor<2, 2> &F) const
+  {
+    Tensor<2, 2> P = isochoric_stress(F);
+    add_pressure_stress(F, pressure(determinant(F)), P);
+    return P;
+  }
+
   void
   NeoHookeanPlaneStrain::add_pressure_stress_and_tangent(const Tensor<2, 2> &F,
                                                          const double        p,

@@ -18,6 +18,7 @@
 #include <memory>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 
 namespace softgrain
 {
@@ -228,6 +229,32 @@ namespace softgrain
     // a cap that only falls leaves the later levels at a tenth of the step)
     unsigned int                                accepted_in_a_row = 0;
     std::vector<std::pair<double, std::string>> pvd;
+    // the granular state of the current contact forces (Love-Weber over the box),
+    // stresses in units of E; rattlers: fewer than 3 loaded contacts without
+    // friction, 2 with
+    const unsigned int min_contacts = body_contact_parameters.friction > 0 ? 2 : 3;
+    const auto         granular_now = [&]() {
+      std::vector<Point<2>> centroids(bodies.size());
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
+      std::vector<ContactForce> forces;
+      for (const auto &c : integrator.contacts())
+        {
+          const Tensor<1, 2> t({-c.normal[1], c.normal[0]});
+          ContactForce       f;
+          f.body  = c.body;
+          f.other = c.wall >= 0 ? -1 - c.wall : static_cast<int>(c.other);
+          f.force = c.force(0) * c.normal + c.force(1) * t;
+          f.point = integrator.node_position(c.node, c.body);
+          forces.push_back(f);
+        }
+      GranularState state = granular_state(
+          forces, centroids, radii, width() * height(), mean_diameter, min_contacts);
+      state.sigma /= E;
+      state.pressure /= E;
+      state.sigma_l /= E;
+      return std::make_pair(state, forces.size());
+    };
     for (std::size_t l = 0; l < P.size(); ++l)
       {
         LevelResult   row;
@@ -263,6 +290,7 @@ namespace softgrain
                 row.active_set_iterations += report.active_set_iterations;
                 row.primal_iterations += report.primal_iterations;
                 row.active_set_factorisations += report.active_set_factorisations;
+                row.body_factorisations += report.body_factorisations;
                 if (!report.converged)
                   {
                     ++row.cuts;
@@ -314,6 +342,17 @@ namespace softgrain
                 balanced = history.size() == equilibrium.averaging_steps + 1 &&
                            moved <= equilibrium.position_tolerance * mean_diameter &&
                            imbalance <= equilibrium.force_tolerance;
+                // the interior too: at rest, its stress is the walls'
+                if (balanced && stage == P[l] && equilibrium.granular_tolerance > 0)
+                  {
+                    double force = 0;
+                    for (unsigned int w = 0; w < 4; ++w)
+                      force += integrator.wall_contact_force(w) / walls[w].length / 4;
+                    balanced = std::abs(granular_now().first.pressure * E - force) <=
+                               equilibrium.granular_tolerance * force;
+                    if (!balanced)
+                      ++row.granular_rejections;
+                  }
                 if (log && progress_interval > 0 && row.steps % progress_interval == 0)
                   *log << "    level " << l + 1 << " step " << row.steps << ": h " << h
                        << ", wall force imbalance " << imbalance << ", box size change "
@@ -333,7 +372,8 @@ namespace softgrain
                        << row.contact_solves << " (active set: sets "
                        << row.active_set_iterations << ", primal "
                        << row.primal_iterations << ", factorisations "
-                       << row.active_set_factorisations << ")" << std::endl;
+                       << row.active_set_factorisations << "), body factorisations "
+                       << row.body_factorisations << std::endl;
               }
           }
         while (stage < P[l]);
@@ -343,15 +383,13 @@ namespace softgrain
         for (unsigned int w = 0; w < 4; ++w)
           force += integrator.wall_contact_force(w) / walls[w].length / 4;
         row.P_over_E = force / E;
-        std::vector<Point<2>> centroids(bodies.size());
-        double                solid = 0;
+        double solid = 0;
         for (unsigned int b = 0; b < bodies.size(); ++b)
           {
             const double A = bodies[b]->current_volume(bodies[b]->displacement());
             solid += A;
             row.max_area_change =
                 std::max(row.max_area_change, std::abs(A - area_0[b]) / area_0[b]);
-            centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
           }
         const double box = width() * height();
         row.phi_fe       = solid / box;
@@ -371,26 +409,8 @@ namespace softgrain
                 polygons += 0.5 * (p[0] * q[1] - q[0] * p[1]);
               }
           }
-        row.phi = polygons / box;
-        std::vector<ContactForce> forces;
-        for (const auto &c : integrator.contacts())
-          {
-            const Tensor<1, 2> t({-c.normal[1], c.normal[0]});
-            ContactForce       f;
-            f.body  = c.body;
-            f.other = c.wall >= 0 ? -1 - c.wall : static_cast<int>(c.other);
-            f.force = c.force(0) * c.normal + c.force(1) * t;
-            f.point = integrator.node_position(c.node, c.body);
-            forces.push_back(f);
-          }
-        row.node_contacts = forces.size();
-        // rattlers: fewer than 3 loaded contacts without friction, 2 with
-        const unsigned int min_contacts = body_contact_parameters.friction > 0 ? 2 : 3;
-        row.granular =
-            granular_state(forces, centroids, radii, box, mean_diameter, min_contacts);
-        row.granular.sigma /= E;
-        row.granular.pressure /= E;
-        row.granular.sigma_l /= E;
+        row.phi                                   = polygons / box;
+        std::tie(row.granular, row.node_contacts) = granular_now();
         row.max_penetration /= d_min;
         row.penetration /= d_min;
         row.seconds = level_timer.wall_time();
@@ -517,6 +537,8 @@ namespace softgrain
                       "active_set_iterations",
                       "primal_iterations",
                       "active_set_factorisations",
+                      "body_factorisations",
+                      "granular_rejections",
                       "steps",
                       "cuts",
                       "mass_shifts",
@@ -558,6 +580,8 @@ namespace softgrain
         table.set("active_set_iterations", row.active_set_iterations);
         table.set("primal_iterations", row.primal_iterations);
         table.set("active_set_factorisations", row.active_set_factorisations);
+        table.set("body_factorisations", row.body_factorisations);
+        table.set("granular_rejections", row.granular_rejections);
         table.set("steps", row.steps);
         table.set("cuts", row.cuts);
         table.set("mass_shifts", row.mass_shifts);

@@ -80,6 +80,15 @@ namespace softgrain
         "light pressure wall jitters by about h^2 F / m_wall times the contact "
         "solver's tolerance per step without moving on average; a drift does not "
         "average out. 1: the last step only [-].");
+    prm.declare_entry(
+        "Granular pressure tolerance",
+        "0",
+        Patterns::Double(0, 1),
+        "Assembly: ... and the pressure of the granular stress (Love-Weber, from the "
+        "contact forces and branch vectors) matches the walls' to this relative "
+        "tolerance. In a static state the two are equal; the walls can balance while "
+        "the interior still rearranges (a 9 % mismatch at a level of N_p = 256 that "
+        "passed the other tests). Checked once the others pass. 0: not checked [-].");
     prm.declare_entry("Max steps per level",
                       "500",
                       Patterns::Integer(1, 10000000),
@@ -95,6 +104,7 @@ namespace softgrain
     position_tolerance = prm.get_double("Position tolerance");
     max_steps          = prm.get_integer("Max steps per level");
     averaging_steps    = prm.get_integer("Averaging steps");
+    granular_tolerance = prm.get_double("Granular pressure tolerance");
     prm.leave_subsection();
   }
 } // namespace softgrain

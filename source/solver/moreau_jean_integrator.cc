@@ -108,6 +108,19 @@ namespace softgrain
         "linearised at the end state, is rejected, and the scene cuts the time step. "
         "The linearised gap misses the change of a node sliding along a turning "
         "segment, which is second order in the step [-].");
+    prm.declare_entry(
+        "Tangent reuse tolerance",
+        "0",
+        Patterns::Double(0, 0.1),
+        "A body keeps the factorised iteration matrix (and the compliance columns of "
+        "its contact nodes) of an earlier step of the same h while its displacement, "
+        "less its mean translation, differs from the state that matrix was assembled "
+        "at by at most this fraction of the body size, and (three-field) the RMS "
+        "pressure of every cell by at most this fraction of mu; its residual is "
+        "assembled at every step, so states at rest are the same equilibria, only the "
+        "path is that of a modified Newton iteration. A translation leaves the tangent "
+        "unchanged, a rotation, strain or pressure change of this size changes it by "
+        "about as much. 0: assemble and factorise every body at every step [-].");
     prm.leave_subsection();
   }
 
@@ -129,6 +142,7 @@ namespace softgrain
     newton_tolerance        = prm.get_double("Newton tolerance");
     alert_distance          = prm.get_double("Alert distance");
     maximum_penetration     = prm.get_double("Maximum penetration");
+    tangent_reuse           = prm.get_double("Tangent reuse tolerance");
     prm.leave_subsection();
     if (min_time_step > time_step)
       throw InputError("Time integration/Minimum time step must not exceed Time step");
@@ -165,6 +179,9 @@ namespace softgrain
       dealii::DoFTools::map_dofs_to_support_points(
           body_.mapping(), dof_handler, dof_reference);
       std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
+      if (body_.cell_fields().size() > 0)
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          cell_scale.push_back(1.0 / std::sqrt(cell->measure()));
       for (const auto &cell : dof_handler.active_cell_iterators())
         {
           cell->get_dof_indices(indices);
@@ -258,12 +275,25 @@ namespace softgrain
     /// ldlt, dv_free, the rotation term, min/max J and shifts are those of the current
     /// step's start iterate (Newton iteration 1), which a repeat of the step reuses
     bool start_linearised = false;
-    /// the previous attempt's slots and columns, for a repeat of the step
+    /// the previous attempt's slots and columns, for a repeat of the step or a step
+    /// that keeps the factorisation
     std::vector<int> previous_slot;
     Eigen::MatrixXd  previous_columns;
-    bool             ok = true;
-    std::string      failure;
-    double           min_J = 1, max_J = 1, update = 0;
+    /// the factorisation's count (ldlt), and the one that columns and previous_columns
+    /// were computed with: columns of another factorisation are never reused
+    unsigned long factor_id = 0, columns_factor_id = 0, previous_columns_factor_id = 0;
+    /// whether ldlt holds an iteration matrix, and its h and the displacement it was
+    /// assembled at (Tangent reuse tolerance)
+    bool           factor_valid = false;
+    double         factor_h     = 0;
+    Vector<double> factor_u, factor_cells;
+    /// three-field: per active cell, 1 / sqrt(its area), to turn the change of its
+    /// orthonormal pressure coefficients into the RMS change of p over the cell
+    std::vector<double> cell_scale;
+    unsigned int        factorisations = 0; ///< in this attempt
+    bool                ok             = true;
+    std::string         failure;
+    double              min_J = 1, max_J = 1, update = 0;
     double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0;
     unsigned int shifts = 0; ///< shifted factorisations in this step
     // rigid rotation term (Rotation load stiffness)
@@ -680,11 +710,10 @@ namespace softgrain
     for (auto &state : states)
       {
         BodyState &s = *state;
-        if (repeat)
-          {
-            s.previous_slot.swap(s.slot);
-            s.previous_columns.swap(s.columns);
-          }
+        // kept for a repeat, or for a step that keeps the factorisation
+        s.previous_slot.swap(s.slot);
+        s.previous_columns.swap(s.columns);
+        s.previous_columns_factor_id = s.columns_factor_id;
         s.slot.assign(s.boundary.size(), -1);
         s.contact_nodes.clear();
       }
@@ -795,6 +824,7 @@ namespace softgrain
         s.v          = s.v0;
         s.columns.resize(s.v.size(), 2 * s.contact_nodes.size());
         s.assembly_seconds = s.factorization_seconds = s.condensation_seconds = 0;
+        s.factorisations                                                      = 0;
         if (!repeat || !s.start_linearised)
           {
             s.dv_free.reinit(s.v.size());
@@ -828,6 +858,7 @@ namespace softgrain
           report.factorization_seconds += state->factorization_seconds;
           report.condensation_seconds += state->condensation_seconds;
           report.mass_shifts += state->shifts;
+          report.body_factorisations += state->factorisations;
         }
     };
 
@@ -865,36 +896,84 @@ namespace softgrain
             }
         return columns;
       };
+      // the columns of the current factorisation: those the previous attempt computed
+      // with it (a repeat of the step, or a step that keeps the factorisation), and
+      // the nodes new to the contacts
+      const auto columns_of_kept_factor = [&]() {
+        const bool usable =
+            s.previous_columns_factor_id == s.factor_id && !s.previous_slot.empty();
+        std::vector<unsigned int> missing;
+        for (const unsigned int node : s.contact_nodes)
+          if (!usable || s.previous_slot[node] < 0)
+            missing.push_back(node);
+        const Eigen::MatrixXd fresh = condense(missing);
+        for (unsigned int k = 0, m = 0; k < s.contact_nodes.size(); ++k)
+          {
+            const unsigned int node = s.contact_nodes[k];
+            if (!usable || s.previous_slot[node] < 0)
+              s.columns.middleCols<2>(2 * k) = fresh.middleCols<2>(2 * m++);
+            else
+              s.columns.middleCols<2>(2 * k) =
+                  s.previous_columns.middleCols<2>(2 * s.previous_slot[node]);
+          }
+        s.columns_factor_id = s.factor_id;
+      };
       if (repeat && it == 1 && s.start_linearised)
         {
-          std::vector<unsigned int> missing;
-          for (const unsigned int node : s.contact_nodes)
-            if (s.previous_slot.empty() || s.previous_slot[node] < 0)
-              missing.push_back(node);
-          const Eigen::MatrixXd fresh = condense(missing);
-          for (unsigned int k = 0, m = 0; k < s.contact_nodes.size(); ++k)
-            {
-              const unsigned int node = s.contact_nodes[k];
-              if (s.previous_slot.empty() || s.previous_slot[node] < 0)
-                s.columns.middleCols<2>(2 * k) = fresh.middleCols<2>(2 * m++);
-              else
-                s.columns.middleCols<2>(2 * k) =
-                    s.previous_columns.middleCols<2>(2 * s.previous_slot[node]);
-            }
+          columns_of_kept_factor();
           s.condensation_seconds += timer.wall_time();
           return;
         }
-      s.start_linearised      = false;
-      SparseMatrix<double> &K = s.tangent;
+      s.start_linearised = false;
+      // the first iterate of a step may keep an earlier step's factorisation (same h)
+      // if the body moved, less its translation, by at most the tolerance since
+      bool keep = false;
+      if (it == 1 && settings.tangent_reuse > 0 && s.factor_valid && s.factor_h == h)
+        {
+          double       mean[2]  = {0, 0};
+          unsigned int count[2] = {0, 0};
+          for (unsigned int i = 0; i < u.size(); ++i)
+            {
+              mean[s.dof_component[i]] += u(i) - s.factor_u(i);
+              ++count[s.dof_component[i]];
+            }
+          for (unsigned int d = 0; d < 2; ++d)
+            mean[d] /= std::max(count[d], 1u);
+          double deviation = 0;
+          for (unsigned int i = 0; i < u.size(); ++i)
+            deviation = std::max(
+                deviation, std::abs(u(i) - s.factor_u(i) - mean[s.dof_component[i]]));
+          keep = deviation <= settings.tangent_reuse * length_scale;
+          // three-field: and the pressure, whose geometric stiffness p J (F^-T x F^-T
+          // - ...) is part of the tangent; in a nearly incompressible body a change
+          // of p by mu takes a dilatation of only mu / kappa, far below the
+          // displacement test (a stale tangent there made collisions at P/E = 1e-4
+          // end in 'iteration matrix not positive definite' and nodes 0.15 d deep)
+          const Vector<double> &cells   = s.body->cell_fields();
+          const std::size_t     n_cells = s.cell_scale.size();
+          const unsigned int    n_p     = n_cells > 0 ? cells.size() / (2 * n_cells) : 0;
+          const double          mu      = s.body->material().shear_modulus();
+          for (std::size_t c = 0; keep && c < n_cells; ++c)
+            {
+              double change = 0;
+              for (unsigned int a = 0; a < n_p; ++a)
+                {
+                  const std::size_t k = (2 * c + 1) * n_p + a;
+                  change += std::pow(cells(k) - s.factor_cells(k), 2);
+                }
+              keep = std::sqrt(change) * s.cell_scale[c] <= settings.tangent_reuse * mu;
+            }
+        }
+      SparseMatrix<double> &K = s.tangent; // a kept factorisation's tangent if keep
       Vector<double>        rhs(u.size());
       const AssemblyStatus  status = s.body->assemble_serial(
           u,
           DeadLoad<2>(),
           0.0,
           constraints,
-          &K,
+          keep ? nullptr : &K,
           &rhs,
-          settings.rotation_load_stiffness ? &s.internal_force : nullptr);
+          settings.rotation_load_stiffness && !keep ? &s.internal_force : nullptr);
       if (!status.admissible)
         {
           s.ok = false;
@@ -906,19 +985,22 @@ namespace softgrain
       s.max_J = status.max_J;
       // rhs = -f_int(u+) (three-field: condensed); the step's residual
       //   R = M (v - v+) + h theta (-f_int+) + h (1 - theta) previous_force - h C v+
-      s.iteration_matrix.copy_from(K);
-      s.iteration_matrix *= h * settings.stiffness_damping + step_scale * step_scale;
-      s.rotation_scale = 0;
-      if (settings.rotation_load_stiffness)
+      if (!keep)
         {
-          s.rotation_term(u, s.internal_force);
-          if (s.rotation_virial > 0)
-            s.rotation_scale =
-                (h * settings.stiffness_damping + step_scale * step_scale) *
-                s.rotation_virial;
-          s.rotation_neutral = s.rotation_scale;
+          s.iteration_matrix.copy_from(K);
+          s.iteration_matrix *= h * settings.stiffness_damping + step_scale * step_scale;
+          s.rotation_scale = 0;
+          if (settings.rotation_load_stiffness)
+            {
+              s.rotation_term(u, s.internal_force);
+              if (s.rotation_virial > 0)
+                s.rotation_scale =
+                    (h * settings.stiffness_damping + step_scale * step_scale) *
+                    s.rotation_virial;
+              s.rotation_neutral = s.rotation_scale;
+            }
+          s.iteration_matrix.add(1.0 + h * settings.mass_damping, s.mass);
         }
-      s.iteration_matrix.add(1.0 + h * settings.mass_damping, s.mass);
       Vector<double> residual(u.size()), tmp(u.size()), diff(s.v0);
       diff -= s.v;
       s.mass.vmult(residual, diff);
@@ -939,7 +1021,9 @@ namespace softgrain
       // copy into Eigen (same pattern every time: analyse once); an indefinite A
       // (compressive geometric stiffness beyond rho/h^2) is shifted by s M, s = 1, 4,
       // 16, ... up to 'Maximum mass shift', or the step fails
-      for (double shift = 0;;)
+      if (!keep)
+        s.factor_valid = false; // ldlt is overwritten
+      for (double shift = 0; !keep;)
         {
           if (!s.analysed)
             {
@@ -1024,6 +1108,15 @@ namespace softgrain
           shift = next;
           ++s.shifts;
         }
+      if (!keep)
+        {
+          s.factor_valid = true;
+          s.factor_h     = h;
+          s.factor_u     = u;
+          s.factor_cells = s.body->cell_fields();
+          ++s.factor_id;
+          ++s.factorisations;
+        }
       {
         const Eigen::Map<const Eigen::VectorXd> b(residual.begin(), residual.size());
         Eigen::MatrixXd                         x = s.ldlt.solve(b);
@@ -1036,8 +1129,14 @@ namespace softgrain
       timer.restart();
       // condensation onto the contact nodes: A^-1 e for both DoFs of each, in one
       // multi-right-hand-side solve
-      if (s.contact_nodes.size() > 0)
-        s.columns = condense(s.contact_nodes);
+      if (keep)
+        columns_of_kept_factor();
+      else
+        {
+          if (s.contact_nodes.size() > 0)
+            s.columns = condense(s.contact_nodes);
+          s.columns_factor_id = s.factor_id;
+        }
       s.condensation_seconds += timer.wall_time();
     };
 
@@ -1153,29 +1252,13 @@ namespace softgrain
             for (unsigned int c = 0; c < nc; ++c)
               lcp_size += problem.mu(c) > 0 ? 4 : 1;
             // the direct methods on @p p (W, or W regularised), the error measured on
-            // p; a better iterate than r is kept as the NLGS's warm start
+            // p; a better iterate than r is kept as the NLGS's warm start. Frictionless
+            // sets go to the active set methods first at any size (sparse, exact; Lemke
+            // pivots on the dense LCP, O(m^3): 65 % of an N_p = 64 run's time at
+            // ~170-400 contacts), Lemke where they fail
+            const bool frictionless   = (problem.mu.array() == 0).all();
             const auto solve_directly = [&](const FrictionContactProblem &p) {
-              if (contact.method == "lemke" ||
-                  (contact.method == "auto" && lcp_size <= contact.lemke_max_contacts))
-                {
-                  Eigen::VectorXd r_lemke;
-                  if (solve_contact_lemke(p, r_lemke, u_local))
-                    {
-                      const double error   = natural_map_error(p, r_lemke, u_local);
-                      contact_result.error = error;
-                      if (error <= contact.tolerance)
-                        {
-                          r                        = r_lemke;
-                          contact_result.converged = true;
-                          return true;
-                        }
-                      if (error < natural_map_error(p, r, p.velocity(r)))
-                        r = r_lemke;
-                    }
-                }
-              // frictionless sets beyond Lemke's size, or where its pivoting failed:
-              // the active set methods (primal-dual, then primal where it cycles)
-              if (contact.method == "auto" && (problem.mu.array() == 0).all())
+              if (contact.method == "auto" && frictionless)
                 {
                   Eigen::VectorXd r_set = r, u_set;
                   const auto      set_result =
@@ -1193,6 +1276,24 @@ namespace softgrain
                     }
                   if (error < natural_map_error(p, r, p.velocity(r)))
                     r = r_set;
+                }
+              if (contact.method == "lemke" ||
+                  (contact.method == "auto" && lcp_size <= contact.lemke_max_contacts))
+                {
+                  Eigen::VectorXd r_lemke;
+                  if (solve_contact_lemke(p, r_lemke, u_local))
+                    {
+                      const double error   = natural_map_error(p, r_lemke, u_local);
+                      contact_result.error = error;
+                      if (error <= contact.tolerance)
+                        {
+                          r                        = r_lemke;
+                          contact_result.converged = true;
+                          return true;
+                        }
+                      if (error < natural_map_error(p, r, p.velocity(r)))
+                        r = r_lemke;
+                    }
                 }
               return false;
             };
@@ -1300,6 +1401,22 @@ namespace softgrain
         if (*std::min_element(min_J.begin(), min_J.end()) <= 0)
           return restore("J <= 0 at the end of the step");
       }
+    // a node that moves further in one step than the depth the detection trusts (0.1
+    // body sizes) can pass through a neighbour unseen; in quasi-static levels no node
+    // comes near it (the creep from the N_p = 1500 deposit moved ~1e-3 d per step), so
+    // such a step is a failure of the step, not physics (an N_p = 1500 run accepted one
+    // that left a body with a velocity that put a node 4.3 d inside another the step
+    // after, and no cut of h recovered from it)
+    {
+      double moved = 0;
+      for (const auto &state : states)
+        for (unsigned int i = 0; i < state->v.size(); ++i)
+          moved = std::max(
+              moved, std::abs(h * (theta * state->v(i) + (1 - theta) * state->v0(i))));
+      if (moved > 0.1 * length_scale)
+        return restore("a node moved " + std::to_string(moved / length_scale) +
+                       " body sizes in one step");
+    }
 
     // --- accept: u+, v+, walls, contact impulses
     dealii::parallel::apply_to_subranges(

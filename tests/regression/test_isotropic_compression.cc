@@ -194,3 +194,42 @@ TEST(IsotropicCompression, WritesVtuOfEveryBodyWithJMinusOne)
     }
   EXPECT_EQ(datasets, 9u); // nine bodies, one level
 }
+
+// Tangent reuse: a body keeps its factorised iteration matrix while it moves, less its
+// translation, by at most 'Tangent reuse tolerance' x d (the default prm's 1e-3), and
+// the RMS pressure of each cell by at most that x mu. Its
+// residual is assembled at every step, so a state at rest is an equilibrium of the true
+// internal forces: the levels reach the same equilibria as with a fresh factorisation in
+// every step (the same contact network, phi within 1e-4: 9 disks differed by 1.3e-5 at
+// most), with a fraction of the factorisations. (The step counts differ: level 4 waits
+// for a rearrangement whose time is chaotic, 294 steps fresh and 765 kept.)
+TEST(IsotropicCompression, KeptFactorisationsReachTheSameEquilibria)
+{
+  const std::string levels = "1e-4, 1e-3, 1e-2, 4e-2";
+  const auto        kept   = compress(levels, 0);
+  const auto        fresh =
+      compress(levels,
+               0,
+               std::filesystem::temp_directory_path() / "softgrain_compression",
+               "subsection Time integration\n set Tangent reuse tolerance = 0\nend\n");
+  ASSERT_EQ(kept.size(), 4u);
+  ASSERT_EQ(fresh.size(), 4u);
+  expect_equilibrium_checks(kept, 1e-2);
+  unsigned int kept_factorisations = 0, kept_steps = 0;
+  for (std::size_t l = 0; l < kept.size(); ++l)
+    {
+      SCOPED_TRACE("level " + std::to_string(l + 1));
+      EXPECT_NEAR(kept[l].phi, fresh[l].phi, 1e-4 * fresh[l].phi);
+      EXPECT_NEAR(kept[l].granular.pressure,
+                  fresh[l].granular.pressure,
+                  0.02 * fresh[l].granular.pressure);
+      EXPECT_EQ(kept[l].granular.pairs, fresh[l].granular.pairs);
+      // without reuse every attempted step factorises all 9 bodies
+      EXPECT_GE(fresh[l].body_factorisations, 9 * fresh[l].steps);
+      kept_factorisations += kept[l].body_factorisations;
+      kept_steps += kept[l].steps + kept[l].cuts;
+    }
+  // 55 % on this sample (steps of bodies whose pressure changes are refactorised), 1.0
+  // if nothing were kept
+  EXPECT_LT(kept_factorisations, 0.75 * 9 * kept_steps);
+}

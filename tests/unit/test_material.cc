@@ -127,6 +127,25 @@ TEST(NeoHookeanPlaneStrain, StressAndTangentMatchSacado)
     }
 }
 
+// the residual-only assemblies (kept factorisations) use the stresses without the
+// tangents: the same bits, so a residual does not depend on whether A was wanted
+TEST(NeoHookeanPlaneStrain, StressesAloneAreThoseOfTheStressAndTangent)
+{
+  const NeoHookeanPlaneStrain law(0.7, 0.7 * 5000.0);
+  for (const auto &F : sample_deformations())
+    {
+      Tensor<2, 2> P;
+      Tensor<4, 2> A;
+      law.stress_and_tangent(F, P, A);
+      EXPECT_EQ(law.stress(F), P) << "F = " << F;
+      law.isochoric_stress_and_tangent(F, P, A);
+      NeoHookeanPlaneStrain::add_pressure_stress_and_tangent(F, -1.7, P, A);
+      Tensor<2, 2> P_alone = law.isochoric_stress(F);
+      NeoHookeanPlaneStrain::add_pressure_stress(F, -1.7, P_alone);
+      EXPECT_EQ(P_alone, P) << "F = " << F;
+    }
+}
+
 TEST(NeoHookeanPlaneStrain, PressureTermMatchesSacado)
 {
   // P = p J F^-T is the derivative of p det F at fixed p

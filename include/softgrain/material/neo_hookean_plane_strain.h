@@ -112,6 +112,11 @@ namespace softgrain
                                  Tensor<2, 2>       &P,
                                  Tensor<4, 2>       &A) const;
 
+    /// The isochoric stress alone, the same numbers as isochoric_stress_and_tangent()
+    /// (assemblies of a residual without its tangent).
+    Tensor<2, 2>
+    isochoric_stress(const Tensor<2, 2> &F) const;
+
     /// Adds the part of a pressure p acting through J: P += p J F^-T and
     /// A += p d(J F^-T)/dF.
     static void
@@ -119,6 +124,14 @@ namespace softgrain
                                     double              p,
                                     Tensor<2, 2>       &P,
                                     Tensor<4, 2>       &A);
+
+    /// P += p J F^-T alone, the same numbers as add_pressure_stress_and_tangent().
+    static void
+    add_pressure_stress(const Tensor<2, 2> &F, double p, Tensor<2, 2> &P);
+
+    /// Full stress of energy(F) alone, the same numbers as stress_and_tangent().
+    Tensor<2, 2>
+    stress(const Tensor<2, 2> &F) const;
 
     /// Full stress and tangent of energy(F): the pure-displacement formulation.
     void

@@ -45,7 +45,12 @@ namespace softgrain
       /// factorisations
       unsigned int contact_solves = 0, active_set_iterations = 0, primal_iterations = 0,
                    active_set_factorisations = 0;
-      double nlgs_error = 0, seconds = 0;
+      /// bodies' iteration matrices assembled and factorised, over all attempted steps
+      /// (steps x N_p without Tangent reuse)
+      unsigned int body_factorisations = 0;
+      /// steps that met the walls' criteria but not the granular pressure's
+      unsigned int granular_rejections = 0;
+      double       nlgs_error = 0, seconds = 0;
       double assembly_seconds = 0, factorization_seconds = 0, condensation_seconds = 0,
              detection_seconds = 0, contact_seconds = 0;
     };

@@ -25,6 +25,8 @@ namespace softgrain
     double       position_tolerance = 1e-9;
     unsigned int max_steps          = 500;
     unsigned int averaging_steps    = 1; ///< assembly: box change over this many steps
+    /// assembly: |P_granular - P_walls| / P_walls at most this (0: not checked)
+    double granular_tolerance = 0;
 
     static void
     declare(dealii::ParameterHandler &prm);

@@ -54,6 +54,10 @@ namespace softgrain
       double alert_distance   = 0.05;
       /// fraction of the body size: the deepest node at the end of an accepted step
       double maximum_penetration = 5e-3;
+      /// fraction of the body size: a body keeps its factorised iteration matrix while
+      /// its displacement, less the mean translation, is this close to the state it was
+      /// assembled at (same h); 0: every step assembles and factorises it
+      double tangent_reuse = 0;
 
       /// subsection "Time integration"
       static void
@@ -99,6 +103,9 @@ namespace softgrain
       unsigned int most_kinetic_body       = 0;
       unsigned int contact_solves          = 0;
       unsigned int mass_shifts             = 0; ///< shifted factorisations (all bodies)
+      /// bodies whose iteration matrix was assembled and factorised (the others kept
+      /// an earlier step's: Tangent reuse tolerance)
+      unsigned int body_factorisations = 0;
       /// sets solved by the frictionless active set methods, those of them by its
       /// primal (Lawson-Hanson) fallback, and the factorisations they took (the others
       /// were updates of a factorisation)
@@ -126,6 +133,7 @@ namespace softgrain
         active_set_iterations += other.active_set_iterations;
         primal_iterations += other.primal_iterations;
         active_set_factorisations += other.active_set_factorisations;
+        body_factorisations += other.body_factorisations;
       }
     };
 
