@@ -233,7 +233,14 @@ namespace softgrain
     // stresses in units of E; rattlers: fewer than 3 loaded contacts without
     // friction, 2 with
     const unsigned int min_contacts = body_contact_parameters.friction > 0 ? 2 : 3;
-    const auto         granular_now = [&]() {
+    // the pressure the walls' contact forces exert, mean over the four walls
+    const auto wall_pressure = [&]() {
+      double pressure = 0;
+      for (unsigned int w = 0; w < 4; ++w)
+        pressure += integrator.wall_contact_force(w) / walls[w].length / 4;
+      return pressure;
+    };
+    const auto granular_now = [&]() {
       std::vector<Point<2>> centroids(bodies.size());
       for (unsigned int b = 0; b < bodies.size(); ++b)
         centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
@@ -345,11 +352,10 @@ namespace softgrain
                 // the interior too: at rest, its stress is the walls'
                 if (balanced && stage == P[l] && equilibrium.granular_tolerance > 0)
                   {
-                    double force = 0;
-                    for (unsigned int w = 0; w < 4; ++w)
-                      force += integrator.wall_contact_force(w) / walls[w].length / 4;
-                    balanced = std::abs(granular_now().first.pressure * E - force) <=
-                               equilibrium.granular_tolerance * force;
+                    const double walls_pressure = wall_pressure();
+                    balanced =
+                        std::abs(granular_now().first.pressure * E - walls_pressure) <=
+                        equilibrium.granular_tolerance * walls_pressure;
                     if (!balanced)
                       ++row.granular_rejections;
                   }
@@ -379,10 +385,7 @@ namespace softgrain
         while (stage < P[l]);
 
         // --- measurements at equilibrium
-        double force = 0;
-        for (unsigned int w = 0; w < 4; ++w)
-          force += integrator.wall_contact_force(w) / walls[w].length / 4;
-        row.P_over_E = force / E;
+        row.P_over_E = wall_pressure() / E;
         double solid = 0;
         for (unsigned int b = 0; b < bodies.size(); ++b)
           {
