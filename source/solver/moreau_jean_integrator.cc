@@ -114,12 +114,14 @@ namespace softgrain
         Patterns::Double(0, 0.1),
         "A body keeps the factorised iteration matrix (and the compliance columns of "
         "its contact nodes) of an earlier step of the same h while its displacement, "
-        "less its mean translation, differs from the state that matrix was assembled "
-        "at by at most this fraction of the body size, and (three-field) the RMS "
-        "pressure of every cell by at most this fraction of mu; its residual is "
-        "assembled at every step, so states at rest are the same equilibria, only the "
-        "path is that of a modified Newton iteration. A translation leaves the tangent "
-        "unchanged, a rotation, strain or pressure change of this size changes it by "
+        "less its rigid motion (the best-fit translation and rotation), differs from "
+        "the state that matrix was assembled at by at most this fraction of the body "
+        "size, and (three-field) the RMS pressure of every cell by at most this "
+        "fraction of mu. The kept matrix is turned by that rotation (frame invariance: "
+        "the tangent of a rotated body is the rotated tangent), so rolling and "
+        "spinning bodies keep it. Its residual is assembled at every step, so states "
+        "at rest are the same equilibria, only the path is that of a modified Newton "
+        "iteration. A strain or pressure change of this size changes the tangent by "
         "about as much. 0: assemble and factorise every body at every step [-].");
     prm.leave_subsection();
   }
@@ -231,6 +233,39 @@ namespace softgrain
       rotation_g = Eigen::Map<const Eigen::VectorXd>(Mr.begin(), n) / (r * Mr);
     }
 
+    /// y <- Q y: every node's DoF pair of each column turned by the frame (sin: @p
+    /// sign x frame_sin)
+    void
+    turn_pairs(Eigen::MatrixXd &y, const double sign) const
+    {
+      const double c = frame_cos, sn = sign * frame_sin;
+      for (long j = 0; j < y.cols(); ++j)
+        for (std::size_t i = 0; i < dof_component.size(); ++i)
+          if (dof_component[i] == 0)
+            {
+              const double a = y(i, j), b = y(dof_partner[i], j);
+              y(i, j)              = c * a - sn * b;
+              y(dof_partner[i], j) = sn * a + c * b;
+            }
+    }
+    bool
+    rotated_frame() const
+    {
+      return frame_sin != 0.0 || frame_cos != 1.0;
+    }
+    /// (A + a g g^T)^-1 b in the current frame: Q (A_f + a g g^T)^-1 Q^T b
+    Eigen::MatrixXd
+    solve(Eigen::MatrixXd b) const
+    {
+      if (rotated_frame())
+        turn_pairs(b, -1);
+      Eigen::MatrixXd y = ldlt.solve(b);
+      apply_rotation_term(y);
+      if (rotated_frame())
+        turn_pairs(y, 1);
+      return y;
+    }
+
     /// y = (A + a g g^T)^-1 b given A^-1 b (columns of y) and z = A^-1 g
     void
     apply_rotation_term(Eigen::MatrixXd &y) const
@@ -275,13 +310,26 @@ namespace softgrain
     /// ldlt, dv_free, the rotation term, min/max J and shifts are those of the current
     /// step's start iterate (Newton iteration 1), which a repeat of the step reuses
     bool start_linearised = false;
-    /// the previous attempt's slots and columns, for a repeat of the step or a step
-    /// that keeps the factorisation
-    std::vector<int> previous_slot;
-    Eigen::MatrixXd  previous_columns;
-    /// the factorisation's count (ldlt), and the one that columns and previous_columns
-    /// were computed with: columns of another factorisation are never reused
-    unsigned long factor_id = 0, columns_factor_id = 0, previous_columns_factor_id = 0;
+    /// the factorisation's count (ldlt)
+    unsigned long factor_id = 0;
+    /// A^-1 e for both DoFs of the boundary nodes met since the factorisation
+    /// base_factor_id, in its frame (base_slot: boundary node -> its pair of columns,
+    /// -1 if not computed): a repeat of the step and the steps that keep the
+    /// factorisation compute only the nodes new to the contacts
+    Eigen::MatrixXd  base_columns;
+    std::vector<int> base_slot;
+    unsigned int     n_base         = 0;
+    unsigned long    base_factor_id = 0;
+    /// the rigid rotation of the body since its kept factorisation was assembled
+    /// (cos, sin; identity for a fresh one): frame invariance gives the tangent at the
+    /// rotated state as Q K Q^T, Q the rotation of every node's DoF pair, so a kept
+    /// factorisation solves A x = b as x = Q A_f^-1 Q^T b. Without it a rotation of
+    /// only 2e-3 rad since the assembly (within the displacement test) let the stale
+    /// volumetric stiffness of a nearly incompressible body, which no longer sees the
+    /// rotation as isochoric, kick the body's spin several-fold in one step, and the
+    /// linearly implicit update then left areas ~(h delta omega)^2 = 1e-2 too large
+    double         frame_cos = 1, frame_sin = 0;
+    Vector<double> lumped_mass; ///< M 1, for the mass centre
     /// whether ldlt holds an iteration matrix, and its h and the displacement it was
     /// assembled at (Tangent reuse tolerance)
     bool           factor_valid = false;
@@ -329,6 +377,10 @@ namespace softgrain
         states.push_back(std::make_unique<BodyState>(*body));
         BodyState &state = *states.back();
         body->assemble_mass_matrix(settings.density, state.mass);
+        Vector<double> ones(body->n_dofs());
+        ones = 1.0;
+        state.lumped_mass.reinit(body->n_dofs());
+        state.mass.vmult(state.lumped_mass, ones);
         state.tangent.reinit(body->sparsity_pattern());
         state.iteration_matrix.reinit(body->sparsity_pattern());
       }
@@ -362,6 +414,12 @@ namespace softgrain
   MoreauJeanIntegrator::node_position(const unsigned int a, const unsigned int b) const
   {
     return states[b]->position(a);
+  }
+
+  Vector<double> &
+  MoreauJeanIntegrator::velocity(const unsigned int b)
+  {
+    return states[b]->velocity;
   }
 
   double
@@ -710,10 +768,6 @@ namespace softgrain
     for (auto &state : states)
       {
         BodyState &s = *state;
-        // kept for a repeat, or for a step that keeps the factorisation
-        s.previous_slot.swap(s.slot);
-        s.previous_columns.swap(s.columns);
-        s.previous_columns_factor_id = s.columns_factor_id;
         s.slot.assign(s.boundary.size(), -1);
         s.contact_nodes.clear();
       }
@@ -875,7 +929,8 @@ namespace softgrain
       u                 = s.u0;
       u.add(h * theta, s.v, h * (1 - theta), s.v0);
       const auto &constraints = s.body->hanging_node_constraints();
-      const auto  condense    = [&](const std::vector<unsigned int> &nodes) {
+      // A_f^-1 e in the factorisation's frame
+      const auto condense = [&](const std::vector<unsigned int> &nodes) {
         if (nodes.empty())
           return Eigen::MatrixXd(u.size(), 0);
         Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(u.size(), 2 * nodes.size());
@@ -896,31 +951,54 @@ namespace softgrain
             }
         return columns;
       };
-      // the columns of the current factorisation: those the previous attempt computed
-      // with it (a repeat of the step, or a step that keeps the factorisation), and
-      // the nodes new to the contacts
-      const auto columns_of_kept_factor = [&]() {
-        const bool usable =
-            s.previous_columns_factor_id == s.factor_id && !s.previous_slot.empty();
+      // the contact nodes' columns A^-1 e = Q A_f^-1 Q^T e: Q^T turns node k's unit
+      // pair E_k into E_k R^T, so they are Q B_k R^T with B_k = A_f^-1 E_k from the
+      // cache of the factorisation (only the nodes new to it are solved for)
+      const auto contact_columns = [&]() {
+        if (s.base_factor_id != s.factor_id)
+          {
+            s.base_slot.assign(s.boundary.size(), -1);
+            s.n_base         = 0;
+            s.base_factor_id = s.factor_id;
+          }
         std::vector<unsigned int> missing;
         for (const unsigned int node : s.contact_nodes)
-          if (!usable || s.previous_slot[node] < 0)
+          if (s.base_slot[node] < 0)
             missing.push_back(node);
-        const Eigen::MatrixXd fresh = condense(missing);
-        for (unsigned int k = 0, m = 0; k < s.contact_nodes.size(); ++k)
+        if (!missing.empty())
           {
-            const unsigned int node = s.contact_nodes[k];
-            if (!usable || s.previous_slot[node] < 0)
-              s.columns.middleCols<2>(2 * k) = fresh.middleCols<2>(2 * m++);
+            const Eigen::MatrixXd fresh = condense(missing);
+            if (s.n_base == 0)
+              s.base_columns = fresh;
             else
-              s.columns.middleCols<2>(2 * k) =
-                  s.previous_columns.middleCols<2>(2 * s.previous_slot[node]);
+              {
+                s.base_columns.conservativeResize(Eigen::NoChange,
+                                                  2 * (s.n_base + missing.size()));
+                s.base_columns.rightCols(fresh.cols()) = fresh;
+              }
+            for (const unsigned int node : missing)
+              s.base_slot[node] = s.n_base++;
           }
-        s.columns_factor_id = s.factor_id;
+        for (unsigned int k = 0; k < s.contact_nodes.size(); ++k)
+          {
+            const auto base =
+                s.base_columns.middleCols<2>(2 * s.base_slot[s.contact_nodes[k]]);
+            if (!s.rotated_frame())
+              s.columns.middleCols<2>(2 * k) = base;
+            else
+              {
+                s.columns.col(2 * k) =
+                    s.frame_cos * base.col(0) - s.frame_sin * base.col(1);
+                s.columns.col(2 * k + 1) =
+                    s.frame_sin * base.col(0) + s.frame_cos * base.col(1);
+              }
+          }
+        if (s.rotated_frame())
+          s.turn_pairs(s.columns, 1);
       };
       if (repeat && it == 1 && s.start_linearised)
         {
-          columns_of_kept_factor();
+          contact_columns();
           s.condensation_seconds += timer.wall_time();
           return;
         }
@@ -930,20 +1008,57 @@ namespace softgrain
       bool keep = false;
       if (it == 1 && settings.tangent_reuse > 0 && s.factor_valid && s.factor_h == h)
         {
-          double       mean[2]  = {0, 0};
-          unsigned int count[2] = {0, 0};
+          // the rigid motion since: x - c = R (x_f - c_f) + the deformation, R the
+          // mass-weighted best fit (2D Procrustes)
+          double centre[2] = {0, 0}, centre_f[2] = {0, 0}, weight = 0;
           for (unsigned int i = 0; i < u.size(); ++i)
             {
-              mean[s.dof_component[i]] += u(i) - s.factor_u(i);
-              ++count[s.dof_component[i]];
+              const unsigned int d = s.dof_component[i];
+              const double       x = s.dof_reference[i][d];
+              centre[d] += s.lumped_mass(i) * (x + u(i));
+              centre_f[d] += s.lumped_mass(i) * (x + s.factor_u(i));
+              if (d == 0)
+                weight += s.lumped_mass(i);
             }
           for (unsigned int d = 0; d < 2; ++d)
-            mean[d] /= std::max(count[d], 1u);
+            {
+              centre[d] /= weight;
+              centre_f[d] /= weight;
+            }
+          const auto relative =
+              [&](const unsigned int i, const Vector<double> &w, const double *c) {
+                const unsigned int j = s.dof_partner[i];
+                return Tensor<1, 2>({s.dof_reference[i][0] + w(i) - c[0],
+                                     s.dof_reference[j][1] + w(j) - c[1]});
+              };
+          double dot = 0, cross = 0;
+          for (unsigned int i = 0; i < u.size(); ++i)
+            if (s.dof_component[i] == 0)
+              {
+                const Tensor<1, 2> p = relative(i, u, centre),
+                                   q = relative(i, s.factor_u, centre_f);
+                dot += s.lumped_mass(i) * (q * p);
+                cross += s.lumped_mass(i) * (q[0] * p[1] - q[1] * p[0]);
+              }
+          const double angle = std::atan2(cross, dot), c = std::cos(angle),
+                       sn  = std::sin(angle);
           double deviation = 0;
           for (unsigned int i = 0; i < u.size(); ++i)
-            deviation = std::max(
-                deviation, std::abs(u(i) - s.factor_u(i) - mean[s.dof_component[i]]));
+            if (s.dof_component[i] == 0)
+              {
+                const Tensor<1, 2> p = relative(i, u, centre),
+                                   q = relative(i, s.factor_u, centre_f);
+                deviation            = std::max(
+                    deviation,
+                    (p - Tensor<1, 2>({c * q[0] - sn * q[1], sn * q[0] + c * q[1]}))
+                        .norm());
+              }
           keep = deviation <= settings.tangent_reuse * length_scale;
+          if (keep)
+            {
+              s.frame_cos = c;
+              s.frame_sin = sn;
+            }
           // three-field: and the pressure, whose geometric stiffness p J (F^-T x F^-T
           // - ...) is part of the tangent; in a nearly incompressible body a change
           // of p by mu takes a dilatation of only mu / kappa, far below the
@@ -1012,7 +1127,16 @@ namespace softgrain
         }
       if (settings.stiffness_damping > 0)
         {
-          K.vmult(tmp, s.v);
+          // Q K_f Q^T v for a kept factorisation's tangent
+          Eigen::MatrixXd w = Eigen::Map<const Eigen::VectorXd>(s.v.begin(), s.v.size());
+          if (keep)
+            s.turn_pairs(w, -1);
+          const Vector<double> turned(w.data(), w.data() + w.size());
+          K.vmult(tmp, turned);
+          Eigen::MatrixXd Kw = Eigen::Map<const Eigen::VectorXd>(tmp.begin(), tmp.size());
+          if (keep)
+            s.turn_pairs(Kw, 1);
+          std::copy(Kw.data(), Kw.data() + Kw.size(), tmp.begin());
           residual.add(-h * settings.stiffness_damping, tmp);
         }
       constraints.set_zero(residual);
@@ -1022,7 +1146,11 @@ namespace softgrain
       // (compressive geometric stiffness beyond rho/h^2) is shifted by s M, s = 1, 4,
       // 16, ... up to 'Maximum mass shift', or the step fails
       if (!keep)
-        s.factor_valid = false; // ldlt is overwritten
+        {
+          s.factor_valid = false; // ldlt is overwritten
+          s.frame_cos    = 1;
+          s.frame_sin    = 0;
+        }
       for (double shift = 0; !keep;)
         {
           if (!s.analysed)
@@ -1119,8 +1247,7 @@ namespace softgrain
         }
       {
         const Eigen::Map<const Eigen::VectorXd> b(residual.begin(), residual.size());
-        Eigen::MatrixXd                         x = s.ldlt.solve(b);
-        s.apply_rotation_term(x);
+        const Eigen::MatrixXd                   x = s.solve(b);
         std::copy(x.data(), x.data() + x.size(), s.dv_free.begin());
         constraints.distribute(s.dv_free);
       }
@@ -1129,14 +1256,7 @@ namespace softgrain
       timer.restart();
       // condensation onto the contact nodes: A^-1 e for both DoFs of each, in one
       // multi-right-hand-side solve
-      if (keep)
-        columns_of_kept_factor();
-      else
-        {
-          if (s.contact_nodes.size() > 0)
-            s.columns = condense(s.contact_nodes);
-          s.columns_factor_id = s.factor_id;
-        }
+      contact_columns();
       s.condensation_seconds += timer.wall_time();
     };
 

@@ -55,8 +55,9 @@ namespace softgrain
       /// fraction of the body size: the deepest node at the end of an accepted step
       double maximum_penetration = 5e-3;
       /// fraction of the body size: a body keeps its factorised iteration matrix while
-      /// its displacement, less the mean translation, is this close to the state it was
-      /// assembled at (same h); 0: every step assembles and factorises it
+      /// its displacement, less its rigid motion (the best-fit translation and
+      /// rotation), is this close to the state it was assembled at (same h), and solves
+      /// with it turned by that rotation; 0: every step assembles and factorises it
       double tangent_reuse = 0;
 
       /// subsection "Time integration"
@@ -178,6 +179,11 @@ namespace softgrain
     /// Current position of boundary node @p a of body @p b.
     Point<2>
     node_position(unsigned int a, unsigned int b = 0) const;
+
+    /// Velocity of body @p b, one entry per DoF of its displacement [m/s]: set it for
+    /// initial conditions.
+    Vector<double> &
+    velocity(unsigned int b = 0);
 
     const Parameters &
     parameters() const
