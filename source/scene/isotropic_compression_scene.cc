@@ -226,8 +226,12 @@ namespace softgrain
     double                   h = common.time_parameters.time_step, h_cap = h;
     // a cut lowers the cap on h; 20 accepted steps in a row raise it again by 1 / 0.75,
     // up to Time step (most cuts are one contact solve that missed its tolerance, and
-    // a cap that only falls leaves the later levels at a tenth of the step)
+    // a cap that only falls leaves the later levels at a tenth of the step). Each cut
+    // doubles that interval for the rest of the level: a cap raised back every 20
+    // steps to an h that fails again made a periodic orbit of the packing (9 disks at
+    // P/E = 0.3: a cut every 20 steps, each throwing the box by 4e-4 d, for 5000 steps)
     unsigned int                                accepted_in_a_row = 0;
+    unsigned int                                growth_interval   = 20;
     std::vector<std::pair<double, std::string>> pvd;
     // the granular state of the current contact forces (Love-Weber over the box),
     // stresses in units of E; rattlers: fewer than 3 loaded contacts without
@@ -267,6 +271,7 @@ namespace softgrain
         LevelResult   row;
         dealii::Timer level_timer;
         row.applied_P_over_E = P[l];
+        growth_interval      = 20;
         // raise the pressure in stages of at most 1.5x (a sudden jump throws the
         // assembly dynamically and makes steps fail)
         double stage = l == 0 ? P[0] : P[l - 1];
@@ -306,6 +311,7 @@ namespace softgrain
                            << "); retrying with " << h / 2 << " s" << std::endl;
                     h_cap             = std::min(h_cap, 0.75 * h);
                     accepted_in_a_row = 0;
+                    growth_interval   = std::min(2 * growth_interval, 20u << 8);
                     h /= 2;
                     if (h < common.time_parameters.min_time_step)
                       throw SolverFailure("time step below the minimum at level " +
@@ -321,7 +327,7 @@ namespace softgrain
                     std::max(row.max_penetration, report.max_penetration);
                 row.penetration = report.max_penetration;
                 set_lengths();
-                if (++accepted_in_a_row % 20 == 0)
+                if (++accepted_in_a_row % growth_interval == 0)
                   h_cap = std::min(common.time_parameters.time_step, h_cap / 0.75);
                 h = std::min(h_cap, 1.5 * h);
                 // the box size, not the wall positions: four pressure walls leave the
