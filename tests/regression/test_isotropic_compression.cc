@@ -195,14 +195,14 @@ TEST(IsotropicCompression, WritesVtuOfEveryBodyWithJMinusOne)
   EXPECT_EQ(datasets, 9u); // nine bodies, one level
 }
 
-// Tangent reuse: a body keeps its factorised iteration matrix while it moves, less its
-// translation, by at most 'Tangent reuse tolerance' x d (the default prm's 1e-3), and
-// the RMS pressure of each cell by at most that x mu. Its
+// Tangent reuse: a body keeps its factorised iteration matrix (turned with the body)
+// while it moves, less its rigid motion, by at most 'Tangent reuse tolerance' x d (the
+// default prm's 1e-3), and the RMS pressure of each cell by at most that x mu. Its
 // residual is assembled at every step, so a state at rest is an equilibrium of the true
 // internal forces: the levels reach the same equilibria as with a fresh factorisation in
 // every step (the same contact network, phi within 1e-4: 9 disks differed by 1.3e-5 at
 // most), with a fraction of the factorisations. (The step counts differ: level 4 waits
-// for a rearrangement whose time is chaotic, 294 steps fresh and 765 kept.)
+// for a rearrangement whose time is chaotic: 294 steps fresh, 426 kept.)
 TEST(IsotropicCompression, KeptFactorisationsReachTheSameEquilibria)
 {
   const std::string levels = "1e-4, 1e-3, 1e-2, 4e-2";
@@ -229,7 +229,7 @@ TEST(IsotropicCompression, KeptFactorisationsReachTheSameEquilibria)
       kept_factorisations += kept[l].body_factorisations;
       kept_steps += kept[l].steps + kept[l].cuts;
     }
-  // 55 % on this sample (steps of bodies whose pressure changes are refactorised), 1.0
-  // if nothing were kept
+  // 40 % on this sample (55 % before the kept matrix turned with the body; steps of
+  // bodies whose pressure changes are refactorised), 1.0 if nothing were kept
   EXPECT_LT(kept_factorisations, 0.75 * 9 * kept_steps);
 }
