@@ -11,3 +11,8 @@ deal_ii_setup_target(bench_contact)
 add_executable(bench_assembly bench_assembly.cc)
 target_link_libraries(bench_assembly softgrain_core)
 deal_ii_setup_target(bench_assembly)
+
+add_executable(bench_compression bench_compression.cc)
+target_link_libraries(bench_compression softgrain_core)
+target_compile_definitions(bench_compression PRIVATE SOFTGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+deal_ii_setup_target(bench_compression)

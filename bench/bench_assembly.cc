@@ -7,6 +7,8 @@
 // candidates, loaded contacts, Newton iterations, NLGS sweeps and active-set iterations;
 // then the peak memory. Usage: bench_assembly [steps=20] [threads=0 (all)] [N_p
 // list=16,64,256,1024]
+#include "bench_helpers.h"
+
 #include <softgrain/body/body_meshes.h>
 #include <softgrain/body/deformable_body.h>
 #include <softgrain/scene/disk_packing.h>
@@ -26,36 +28,14 @@
 
 using namespace softgrain;
 
-namespace
-{
-  /// peak resident memory of the process so far [MB] (VmHWM)
-  double
-  peak_memory_mb()
-  {
-    std::ifstream status("/proc/self/status");
-    std::string   line;
-    while (std::getline(status, line))
-      if (line.rfind("VmHWM:", 0) == 0)
-        return std::atof(line.substr(6).c_str()) / 1024.0;
-    return 0;
-  }
-} // namespace
-
 int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const unsigned int                       n_steps = argc > 1 ? std::atoi(argv[1]) : 20;
   const unsigned int                       threads = argc > 2 ? std::atoi(argv[2]) : 0;
-  std::vector<unsigned int>                sizes   = {16, 64, 256, 1024};
-  if (argc > 3)
-    {
-      sizes.clear();
-      std::stringstream list(argv[3]);
-      std::string       item;
-      while (std::getline(list, item, ','))
-        sizes.push_back(std::atoi(item.c_str()));
-    }
+  const std::vector<unsigned int>          sizes =
+      bench::parse_sizes(argc > 3 ? argv[3] : "16,64,256,1024");
   dealii::MultithreadInfo::set_thread_limit(
       threads == 0 ? dealii::numbers::invalid_unsigned_int : threads);
   std::printf("# %u Moreau-Jean steps at P/E = 1e-3 from the deposit, Q2 refinement 1, "
@@ -162,27 +142,18 @@ main(int argc, char **argv)
       const double seconds = timer.wall_time();
       // per-body phases are summed over bodies: shares of their total with the serial
       // ones
-      const double parts = total.assembly_seconds + total.factorization_seconds +
-                           total.condensation_seconds + total.detection_seconds +
-                           total.contact_seconds;
-      std::printf(
-          "%6u %8zu %10u %9u %8.4f %7.2f %7.0f %7.1f %8.2f | %7.1f %7.1f %7.1f %7.1f "
-          "%7.1f %9.0f\n",
-          n,
-          dofs,
-          candidates,
-          contacts,
-          seconds / n_steps,
-          double(total.newton_iterations) / n_steps,
-          double(total.nlgs_iterations) / n_steps,
-          double(total.active_set_iterations) / n_steps,
-          setup_seconds,
-          100 * total.assembly_seconds / parts,
-          100 * total.factorization_seconds / parts,
-          100 * total.condensation_seconds / parts,
-          100 * total.detection_seconds / parts,
-          100 * total.contact_seconds / parts,
-          peak_memory_mb());
+      std::printf("%6u %8zu %10u %9u %8.4f %7.2f %7.0f %7.1f %8.2f |%s %9.0f\n",
+                  n,
+                  dofs,
+                  candidates,
+                  contacts,
+                  seconds / n_steps,
+                  double(total.newton_iterations) / n_steps,
+                  double(total.nlgs_iterations) / n_steps,
+                  double(total.active_set_iterations) / n_steps,
+                  setup_seconds,
+                  bench::phase_shares(total, 7).c_str(),
+                  bench::peak_memory_mb());
       std::fflush(stdout);
     }
   return 0;

@@ -230,8 +230,10 @@ namespace softgrain
     // doubles that interval for the rest of the level: a cap raised back every 20
     // steps to an h that fails again made a periodic orbit of the packing (9 disks at
     // P/E = 0.3: a cut every 20 steps, each throwing the box by 4e-4 d, for 5000 steps)
-    unsigned int                                accepted_in_a_row = 0;
-    unsigned int                                growth_interval   = 20;
+    constexpr unsigned int cap_growth_steps    = 20;
+    constexpr unsigned int max_growth_interval = cap_growth_steps << 8;
+    unsigned int           accepted_in_a_row   = 0;
+    unsigned int           growth_interval     = cap_growth_steps;
     std::vector<std::pair<double, std::string>> pvd;
     // the granular state of the current contact forces (Love-Weber over the box),
     // stresses in units of E; rattlers: fewer than 3 loaded contacts without
@@ -271,7 +273,7 @@ namespace softgrain
         LevelResult   row;
         dealii::Timer level_timer;
         row.applied_P_over_E = P[l];
-        growth_interval      = 20;
+        growth_interval      = cap_growth_steps;
         // raise the pressure in stages of at most 1.5x (a sudden jump throws the
         // assembly dynamically and makes steps fail)
         double stage = l == 0 ? P[0] : P[l - 1];
@@ -282,8 +284,9 @@ namespace softgrain
               wall.pressure = stage * E;
             bool balanced = false;
             // (time, width, height) of the stage's last steps, for the averaged change
-            std::deque<std::array<double, 3>> history{{0.0, width(), height()}};
-            double                            time = 0;
+            std::deque<std::array<double, 3>> history{
+                std::array<double, 3>{{0.0, width(), height()}}};
+            double time = 0;
             while (!balanced)
               {
                 if (row.steps >= equilibrium.max_steps)
@@ -311,7 +314,7 @@ namespace softgrain
                            << "); retrying with " << h / 2 << " s" << std::endl;
                     h_cap             = std::min(h_cap, 0.75 * h);
                     accepted_in_a_row = 0;
-                    growth_interval   = std::min(2 * growth_interval, 20u << 8);
+                    growth_interval = std::min(2 * growth_interval, max_growth_interval);
                     h /= 2;
                     if (h < common.time_parameters.min_time_step)
                       throw SolverFailure("time step below the minimum at level " +
@@ -337,7 +340,7 @@ namespace softgrain
                 // steps' steps, so that the walls' jitter at the solver tolerance
                 // averages out
                 time += h_taken;
-                history.push_back({time, width(), height()});
+                history.push_back(std::array<double, 3>{{time, width(), height()}});
                 if (history.size() > equilibrium.averaging_steps + 1)
                   history.pop_front();
                 const auto  &then = history.front();

@@ -208,15 +208,13 @@ namespace softgrain
     rotation_term(const Vector<double> &u, const Vector<double> &f_int)
     {
       const std::size_t n = u.size();
-      Vector<double>    x(n), lumped(n), ones(n);
-      ones = 1.0;
-      mass.vmult(lumped, ones);
-      double centre[2] = {0, 0}, weight[2] = {0, 0};
+      Vector<double>    x(n);
+      double            centre[2] = {0, 0}, weight[2] = {0, 0};
       for (std::size_t i = 0; i < n; ++i)
         {
           x(i) = dof_reference[i][dof_component[i]] + u(i);
-          centre[dof_component[i]] += lumped(i) * x(i);
-          weight[dof_component[i]] += lumped(i);
+          centre[dof_component[i]] += lumped_mass(i) * x(i);
+          weight[dof_component[i]] += lumped_mass(i);
         }
       Vector<double> r(n);
       rotation_virial = 0;
