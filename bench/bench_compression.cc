@@ -140,8 +140,8 @@ main(int argc, char **argv)
           prm.enter_subsection("Sample");
           prm.set("Number of particles", std::to_string(n));
           // the deposit of few disks is loose (bench_assembly's choice too)
-          if (n < 64)
-            prm.set("Initial solid fraction", std::min(initial_phi, 0.6));
+          prm.set("Initial solid fraction",
+                  n < 64 ? std::min(initial_phi, 0.6) : initial_phi);
           prm.leave_subsection();
           IsotropicCompressionScene              scene(prm, nullptr);
           const auto                             rows = scene.compress(false);

@@ -408,8 +408,9 @@ namespace softgrain
         // phi from the boundary polygons: the contact geometry (node-to-segment keeps
         // nodes outside the other bodies' polygons, not the curved element edges
         // between them), so sum of polygon areas <= box area; the finite-element areas
-        // exceed the polygons by the edge bulges (~0.8 % of a disk at 16 boundary
-        // nodes) and can give phi > 1 near full compression
+        // exceed the polygons by the edge bulges (2.5 % at 16 boundary nodes: a
+        // regular 16-gon has 0.9745 of its circle's area, the Q2 disk 0.9992) and can
+        // give phi > 1 near full compression
         double polygons = 0;
         for (unsigned int b = 0; b < bodies.size(); ++b)
           {
