@@ -25,7 +25,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -35,7 +34,6 @@ using namespace softgrain;
 
 namespace
 {
-
   void
   print_row(const char                                   *level,
             const double                                  P_over_E,
@@ -79,13 +77,7 @@ main(int argc, char **argv)
         throw InputError("the number of levels must be positive");
 
       dealii::ParameterHandler prm;
-      scenes::declare_parameters(prm);
-      {
-        std::ifstream probe(file);
-        if (!probe)
-          throw InputError("cannot read parameter file '" + file + "'");
-      }
-      prm.parse_input(file, "", false, false);
+      scenes::read_parameter_file(prm, file);
       if (prm.get("Scene") != "isotropic_compression")
         throw InputError(file + ": Scene must be isotropic_compression");
 

@@ -65,8 +65,8 @@ namespace softgrain
       return std::make_unique<VerificationScene>(prm, &std::cout);
     }
 
-    std::unique_ptr<Scene>
-    create_from_file(ParameterHandler &prm, const std::string &filename)
+    void
+    read_parameter_file(ParameterHandler &prm, const std::string &filename)
     {
       declare_parameters(prm);
       {
@@ -86,6 +86,12 @@ namespace softgrain
         {
           throw InputError(filename + ": " + exception_message(exc));
         }
+    }
+
+    std::unique_ptr<Scene>
+    create_from_file(ParameterHandler &prm, const std::string &filename)
+    {
+      read_parameter_file(prm, filename);
       return create(prm);
     }
   } // namespace scenes

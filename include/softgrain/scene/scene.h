@@ -28,8 +28,12 @@ namespace softgrain
     std::unique_ptr<Scene>
     create(dealii::ParameterHandler &prm);
 
-    /// Declares, reads @p filename (with its includes) and builds the scene; throws
+    /// Declares every parameter and reads @p filename (with its includes); throws
     /// InputError on any problem with the file.
+    void
+    read_parameter_file(dealii::ParameterHandler &prm, const std::string &filename);
+
+    /// read_parameter_file, then create.
     std::unique_ptr<Scene>
     create_from_file(dealii::ParameterHandler &prm, const std::string &filename);
   } // namespace scenes
