@@ -43,6 +43,11 @@ add_executable(softgrain source/main.cc)
 target_link_libraries(softgrain softgrain_core)
 deal_ii_setup_target(softgrain)
 
+# Siconos' fc2d test problems: the contact solver's tests against a peer and
+# bench_contact read them from here, and skip (saying so) where the folder is absent
+set(SOFTGRAIN_FC2D_DIR "${CMAKE_SOURCE_DIR}/../shared/fc2d" CACHE PATH
+    "Folder of Siconos fc2d problems (.dat) for the contact solver tests and bench")
+
 option(SOFTGRAIN_BUILD_TESTS "Build the test suite" ON)
 option(SOFTGRAIN_BUILD_BENCHMARKS "Build the benchmarks" ON)
 

@@ -4,7 +4,8 @@ deal_ii_setup_target(bench_single_body)
 
 add_executable(bench_contact bench_contact.cc)
 target_link_libraries(bench_contact softgrain_core)
-target_compile_definitions(bench_contact PRIVATE SOFTGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(bench_contact PRIVATE SOFTGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           SOFTGRAIN_FC2D_DIR="${SOFTGRAIN_FC2D_DIR}")
 target_include_directories(bench_contact PRIVATE ${CHOLMOD_INCLUDE_DIR})
 deal_ii_setup_target(bench_contact)
 

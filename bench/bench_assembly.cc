@@ -11,6 +11,7 @@
 
 #include <softgrain/body/body_meshes.h>
 #include <softgrain/body/deformable_body.h>
+#include <softgrain/scene/box_walls.h>
 #include <softgrain/scene/disk_packing.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
 
@@ -64,17 +65,16 @@ main(int argc, char **argv)
   FiniteElementParameters fe;
   fe.degree = 2;
   MoreauJeanIntegrator::Parameters time;
-  time.time_step        = 2;
   time.mass_damping     = 0.1;
   time.newton_tolerance = 1e-8;
   // as prm/isotropic_compression.prm
   time.alert_distance    = 0.01;
   time.linearly_implicit = true;
   time.max_mass_shift    = 1e4;
-  NlgsSolver::Parameters contact;
-  contact.tolerance      = 1e-6;
-  contact.max_iterations = 20000;
-  contact.check_interval = 10;
+  ContactSolver::Parameters contact;
+  contact.tolerance           = 1e-6;
+  contact.nlgs.max_iterations = 20000;
+  contact.nlgs.check_interval = 10;
   BodyContact::Parameters body_contact;
   body_contact.enabled = true;
 
@@ -99,26 +99,19 @@ main(int argc, char **argv)
           pointers.push_back(bodies.back().get());
           dofs += bodies.back()->n_dofs();
         }
-      std::vector<RigidWall> walls(4);
-      const double           normals[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-      for (unsigned int w = 0; w < 4; ++w)
-        {
-          walls[w].normal[0] = normals[w][0];
-          walls[w].normal[1] = normals[w][1];
-          walls[w].position  = w % 2 == 0 ? 0.0 : -side;
-          walls[w].mode      = RigidWall::Mode::pressure;
-          walls[w].mass      = 0.01;
-          walls[w].pressure  = 1e-3;
-          walls[w].length    = side;
-        }
+      WallParameters wall_parameters;
+      wall_parameters.mode = RigidWall::Mode::pressure;
+      wall_parameters.mass = 0.01;
+      BoxWalls walls(wall_parameters, 0, side, 0, side);
+      walls.set_pressure(1e-3);
       MoreauJeanIntegrator integrator(
-          pointers, walls, time, contact, LinearSolver::Parameters(), body_contact, 1.0);
+          pointers, walls.walls(), 1.0, time, contact, body_contact, 1.0);
       const double setup_seconds = setup.wall_time();
 
-      MoreauJeanIntegrator::StepReport total;
-      unsigned int                     done = 0, candidates = 0, contacts = 0;
-      dealii::Timer                    timer;
-      double                           h = 2;
+      StepWork      total;
+      unsigned int  newton = 0, done = 0, candidates = 0, contacts = 0;
+      dealii::Timer timer;
+      double        h = 2;
       while (done < n_steps)
         {
           const auto r = integrator.step(h);
@@ -128,14 +121,12 @@ main(int argc, char **argv)
               continue;
             }
           ++done;
-          total.add_work(r);
-          total.newton_iterations += r.newton_iterations;
-          total.active_set_iterations += r.active_set_iterations;
-          candidates      = r.candidates;
-          contacts        = r.active_contacts;
-          walls[0].length = walls[1].length = -(walls[2].position + walls[3].position);
-          walls[2].length = walls[3].length = -(walls[0].position + walls[1].position);
-          h                                 = std::min(2.0, 1.5 * h);
+          total += r.work;
+          newton += r.newton_iterations;
+          candidates = r.candidates;
+          contacts   = r.active_contacts;
+          walls.update_lengths();
+          h = std::min(2.0, 1.5 * h);
         }
       const double seconds = timer.wall_time();
       // per-body phases are summed over bodies: shares of their total with the serial
@@ -146,8 +137,8 @@ main(int argc, char **argv)
                   candidates,
                   contacts,
                   seconds / n_steps,
-                  double(total.newton_iterations) / n_steps,
-                  double(total.nlgs_iterations) / n_steps,
+                  double(newton) / n_steps,
+                  double(total.nlgs_sweeps) / n_steps,
                   double(total.active_set_iterations) / n_steps,
                   setup_seconds,
                   bench::phase_shares(total, 7).c_str(),

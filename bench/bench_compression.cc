@@ -34,12 +34,20 @@ using namespace softgrain;
 
 namespace
 {
+  /// one row of the table: a level, or the sum of the levels
+  struct Row
+  {
+    unsigned int steps = 0, cuts = 0, node_contacts = 0;
+    double       seconds = 0;
+    StepWork     work;
+  };
+
   void
-  print_row(const char                                   *level,
-            const double                                  P_over_E,
-            const double                                  phi,
-            const unsigned int                            n_particles,
-            const IsotropicCompressionScene::LevelResult &r)
+  print_row(const char        *level,
+            const double       P_over_E,
+            const double       phi,
+            const unsigned int n_particles,
+            const Row         &r)
   {
     const double body_steps = double(n_particles) * (r.steps + r.cuts);
     std::printf("%6u %5s %9.3e %7.4f %8u %6u %5u %9.2f %8.4f %9.3e %6.1f |%s %8.0f\n",
@@ -53,8 +61,8 @@ namespace
                 r.seconds,
                 r.seconds / r.steps,
                 r.seconds / (double(r.steps) * n_particles),
-                100 * r.body_factorisations / body_steps,
-                bench::phase_shares(r, 6).c_str(),
+                100 * r.work.body_factorisations / body_steps,
+                bench::phase_shares(r.work, 6).c_str(),
                 bench::peak_memory_mb());
     std::fflush(stdout);
   }
@@ -135,22 +143,19 @@ main(int argc, char **argv)
           prm.set("Initial solid fraction",
                   n < 64 ? std::min(initial_phi, 0.6) : initial_phi);
           prm.leave_subsection();
-          IsotropicCompressionScene              scene(prm, nullptr);
-          const auto                             rows = scene.compress(false);
-          IsotropicCompressionScene::LevelResult total;
+          IsotropicCompressionScene scene(prm, nullptr);
+          const auto                rows = scene.compress(false);
+          Row                       total;
           for (std::size_t l = 0; l < rows.size(); ++l)
             {
               const auto &r = rows[l];
-              print_row(std::to_string(l + 1).c_str(), r.P_over_E, r.phi, n, r);
-              total.steps += r.steps;
-              total.cuts += r.cuts;
-              total.body_factorisations += r.body_factorisations;
-              total.seconds += r.seconds;
-              total.assembly_seconds += r.assembly_seconds;
-              total.factorization_seconds += r.factorization_seconds;
-              total.condensation_seconds += r.condensation_seconds;
-              total.detection_seconds += r.detection_seconds;
-              total.contact_seconds += r.contact_seconds;
+              const Row   row{
+                  r.run.steps, r.run.cuts, r.node_contacts, r.seconds, r.run.work};
+              print_row(std::to_string(l + 1).c_str(), r.P_over_E, r.phi, n, row);
+              total.steps += row.steps;
+              total.cuts += row.cuts;
+              total.seconds += row.seconds;
+              total.work += row.work;
             }
           total.node_contacts = rows.back().node_contacts;
           print_row("all", rows.back().P_over_E, rows.back().phi, n, total);

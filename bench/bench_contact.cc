@@ -1,5 +1,6 @@
 // Contact-layer performance figures.
-//  1. The NLGS on the fc2d problems of ../shared/fc2d: sweeps, seconds and contacts per
+//  1. The NLGS on the fc2d problems of SOFTGRAIN_FC2D_DIR: sweeps, seconds and contacts
+//  per
 //     second (contact updates / s) to the tolerance used by the tests.
 //  2. The frictionless active set on synthetic dense packings up to the size of the
 //     N_p = 256 compression near P/E = 0.5 (G x G bodies on a triangular lattice, 8
@@ -10,7 +11,7 @@
 //     size from which the solver uses CHOLMOD comes from this table).
 //  3. The single-particle compression (pressure mode, a short programme of levels) for
 //     k = 1..4: seconds per Moreau-Jean step, per contact solve, and for the whole run.
-// Usage: bench_contact [fc2d folder=../shared/fc2d] [refinement=3] [levels=10]
+// Usage: bench_contact [fc2d folder=SOFTGRAIN_FC2D_DIR] [refinement=3] [levels=10]
 #include <softgrain/base/blas_threads.h>
 #include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/friction_contact_problem.h>
@@ -37,13 +38,12 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const std::string                        folder =
-      argc > 1 ? argv[1] : std::string(SOFTGRAIN_SOURCE_DIR) + "/../shared/fc2d";
+  const std::string  folder     = argc > 1 ? argv[1] : std::string(SOFTGRAIN_FC2D_DIR);
   const unsigned int refinement = argc > 2 ? std::atoi(argv[2]) : 3;
   const unsigned int n_levels   = argc > 3 ? std::atoi(argv[3]) : 10;
 
   std::printf(
-      "# NLGS on fc2d problems (natural-map error of DESIGN.md), best of 3 runs\n");
+      "# NLGS on fc2d problems (natural-map error, doc/contact.md), best of 3 runs\n");
   std::printf("%-44s %8s %10s %8s %12s %12s %14s\n",
               "problem",
               "contacts",
@@ -262,10 +262,10 @@ main(int argc, char **argv)
           double       contact = 0;
           for (const auto &level : run.levels)
             {
-              steps += level.steps;
-              newton += level.newton_iterations;
-              solves += level.contact_solves;
-              contact += level.contact_seconds;
+              steps += level.run.steps;
+              newton += level.run.newton_iterations;
+              solves += level.run.work.contact_solves;
+              contact += level.run.work.contact_seconds;
             }
           std::printf("%2u %8zu %8u %8u %10u %12.4e %14.4e %12.3f\n",
                       k,

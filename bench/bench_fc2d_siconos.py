@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""softgrain's NLGS against Siconos' fc2d NSGS on the problems of ../shared/fc2d, at the
-same tolerance: iterations, seconds, both errors measured the same way (DESIGN.md's
-natural map, u = W r + q), and the time ratio. Needs python3-siconos.
+"""softgrain's NLGS against Siconos' fc2d NSGS on the problems of the fc2d folder, at the
+same tolerance: iterations, seconds, both errors measured the same way (the natural map
+of doc/contact.md, u = W r + q), and the time ratio. Needs python3-siconos.
 
 usage: bench/bench_fc2d_siconos.py [SOFTGRAIN] [FC2D_FOLDER]
+(FC2D_FOLDER defaults to SOFTGRAIN_FC2D_DIR of build/CMakeCache.txt)
 """
 import os
 import re
@@ -17,10 +18,20 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "cli")
 from test_fc2d_against_siconos import natural_map_error, read_fc2d  # noqa: E402
 
 
+def cmake_fc2d_folder(root):
+    """SOFTGRAIN_FC2D_DIR as configured in build/CMakeCache.txt"""
+    cache = os.path.join(root, "build", "CMakeCache.txt")
+    if os.path.exists(cache):
+        for line in open(cache):
+            if line.startswith("SOFTGRAIN_FC2D_DIR:"):
+                return line.split("=", 1)[1].strip()
+    sys.exit("bench_fc2d_siconos: give the fc2d folder (no build/CMakeCache.txt names one)")
+
+
 def main():
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     softgrain = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "build", "softgrain")
-    folder = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "..", "shared", "fc2d")
+    folder = sys.argv[2] if len(sys.argv) > 2 else cmake_fc2d_folder(root)
     try:
         import siconos.numerics as sn
     except ImportError:

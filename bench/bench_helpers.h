@@ -1,6 +1,8 @@
 // Helpers shared by the benchmarks: peak memory and the N_p list argument.
 #pragma once
 
+#include <softgrain/solver/step_report.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -36,12 +38,11 @@ namespace softgrain::bench
 
   /// The shares [%] of assembly, factorisation, condensation (per-body work summed over
   /// bodies), detection and the contact solve in their sum, as columns of @p width
-  template <typename Work>
-  std::string
-  phase_shares(const Work &w, const int width)
+  inline std::string
+  phase_shares(const StepWork &w, const int width)
   {
     const double parts[5] = {w.assembly_seconds,
-                             w.factorization_seconds,
+                             w.factorisation_seconds,
                              w.condensation_seconds,
                              w.detection_seconds,
                              w.contact_seconds};

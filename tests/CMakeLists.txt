@@ -11,6 +11,7 @@ function(softgrain_add_test_executable name)
   target_link_libraries(${name} softgrain_test_main)
   target_compile_definitions(${name} PRIVATE
     SOFTGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SOFTGRAIN_FC2D_DIR="${SOFTGRAIN_FC2D_DIR}"
     SOFTGRAIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
   deal_ii_setup_target(${name})
 endfunction()
@@ -35,9 +36,9 @@ add_test(NAME cli.print_parameters_and_include
 set_tests_properties(cli.bad_input cli.print_parameters_and_include PROPERTIES LABELS "cli")
 
 # the NLGS on Siconos' fc2d problems against Siconos' enumeration / Lemke solves
-# (skipped when ../shared/fc2d or python3-siconos is absent)
+# (skipped when SOFTGRAIN_FC2D_DIR or python3-siconos is absent)
 add_test(NAME fc2d.against_siconos
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fc2d_against_siconos.py
-                 $<TARGET_FILE:softgrain> ${CMAKE_SOURCE_DIR}/../shared/fc2d)
+                 $<TARGET_FILE:softgrain> ${SOFTGRAIN_FC2D_DIR})
 set_tests_properties(fc2d.against_siconos PROPERTIES LABELS "fc2d" SKIP_RETURN_CODE 77
                      TIMEOUT 900)

@@ -203,5 +203,83 @@ namespace softgrain
                       std::isfinite(fit.phi_max);
       return fit;
     }
+
+    void
+    Parameters::declare(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.enter_subsection("Analysis");
+      prm.declare_entry("Single-particle b",
+                        "0.133",
+                        Patterns::Double(1e-3, 10),
+                        "b of the single-particle law used in Eq. (k2); the default is "
+                        "the value prm/single_particle.prm measures (the paper: 0.12) "
+                        "[-].");
+      prm.declare_entry("Model k",
+                        "5",
+                        Patterns::Double(0, 100),
+                        "k of Z - Z_0 = k (phi - phi_0)^alpha in Eq. (k2) (the paper: "
+                        "5) [-].");
+      prm.declare_entry("Model alpha",
+                        "0.5",
+                        Patterns::Double(0.01, 10),
+                        "alpha in Eq. (k2) (the paper: 0.5) [-].");
+      prm.declare_entry("Fit above solid fraction",
+                        "0.85",
+                        Patterns::Double(0, 1),
+                        "phi_max of Eq. (k2) is fitted, and the R^2 of Eqs. (k1) and "
+                        "(k2) measured, on the levels with phi above this [-].");
+      prm.leave_subsection();
+    }
+
+    void
+    Parameters::parse(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Analysis");
+      b        = prm.get_double("Single-particle b");
+      k        = prm.get_double("Model k");
+      alpha    = prm.get_double("Model alpha");
+      fit_from = prm.get_double("Fit above solid fraction");
+      prm.leave_subsection();
+    }
+
+    Assessment
+    assess(const std::vector<double> &phi,
+           const std::vector<double> &P,
+           const std::vector<double> &Z,
+           const Parameters          &parameters)
+    {
+      Assessment a;
+      a.K_over_E     = finite_difference(phi, P);
+      a.phi_0        = phi.front();
+      a.Z_0          = Z.front();
+      a.coordination = fit_coordination(phi, Z, a.phi_0, a.Z_0);
+      a.maximum      = fit_maximum_fraction(phi,
+                                       a.K_over_E,
+                                       parameters.b,
+                                       a.phi_0,
+                                       a.Z_0,
+                                       parameters.k,
+                                       parameters.alpha,
+                                       parameters.fit_from);
+      std::vector<double> K_high, k1_high, k2_high;
+      for (std::size_t l = 0; l < phi.size(); ++l)
+        if (phi[l] > parameters.fit_from && a.K_over_E[l] > 0)
+          {
+            K_high.push_back(a.K_over_E[l]);
+            k1_high.push_back(equation_k1(phi[l], Z[l], a.phi_0, a.Z_0));
+            k2_high.push_back(equation_k2(phi[l],
+                                          parameters.b,
+                                          a.maximum.phi_max,
+                                          a.phi_0,
+                                          a.Z_0,
+                                          parameters.k,
+                                          parameters.alpha));
+          }
+      a.points_above = K_high.size();
+      a.R2_k1        = r_squared(K_high, k1_high);
+      a.R2_k2        = r_squared(K_high, k2_high);
+      return a;
+    }
   } // namespace bulk_modulus_models
 } // namespace softgrain

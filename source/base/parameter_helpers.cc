@@ -79,3 +79,61 @@ namespace softgrain
     return values;
   }
 } // namespace softgrain
+
+#include <fstream>
+#include <map>
+
+namespace softgrain
+{
+  namespace
+  {
+    /// old "Subsection/Name" -> new "Subsection/Name"
+    const std::map<std::string, std::string> &
+    moved_parameters()
+    {
+      static const std::map<std::string, std::string> moved = {
+          {"Time integration/Time step", "Time step control/Time step"},
+          {"Time integration/Minimum time step", "Time step control/Minimum time step"},
+          {"Time integration/Density", "Material/Density"}};
+      return moved;
+    }
+
+    std::string
+    trimmed(const std::string &text)
+    {
+      const auto begin = text.find_first_not_of(" \t\r");
+      if (begin == std::string::npos)
+        return "";
+      const auto end = text.find_last_not_of(" \t\r");
+      return text.substr(begin, end - begin + 1);
+    }
+  } // namespace
+
+  std::string
+  moved_parameter_message(const std::string &file,
+                          const unsigned int line,
+                          const std::string &entry)
+  {
+    // the subsection path at that line, from the file's subsection / end lines
+    std::ifstream            in(file);
+    std::vector<std::string> path;
+    std::string              text;
+    for (unsigned int n = 1; n < line && std::getline(in, text); ++n)
+      {
+        const std::string statement = trimmed(text.substr(0, text.find('#')));
+        if (statement.rfind("subsection ", 0) == 0)
+          path.push_back(trimmed(statement.substr(11)));
+        else if (statement == "end" && !path.empty())
+          path.pop_back();
+      }
+    std::string full;
+    for (const auto &name : path)
+      full += name + "/";
+    full += entry;
+    const auto moved = moved_parameters().find(full);
+    if (moved == moved_parameters().end())
+      return "";
+    return file + ":" + std::to_string(line) + ": parameter '" + full +
+           "' has moved to '" + moved->second + "'";
+  }
+} // namespace softgrain

@@ -25,6 +25,11 @@ namespace softgrain
                       Patterns::Double(0, 1e9),
                       "kappa/mu [-]. 0: use the Poisson ratio. A positive value replaces "
                       "the Poisson ratio (E is kept) and must be above 2/3.");
+    prm.declare_entry("Density",
+                      "1.0",
+                      Patterns::Double(1e-12, 1e12),
+                      "Mass density of the bodies per unit thickness [kg/m^2]: their "
+                      "inertia in the contact scenes (the static scenes have none).");
     prm.leave_subsection();
   }
 
@@ -35,6 +40,7 @@ namespace softgrain
     young_modulus       = prm.get_double("Young modulus");
     poisson_ratio       = prm.get_double("Poisson ratio");
     bulk_to_shear_ratio = prm.get_double("Bulk to shear ratio");
+    density             = prm.get_double("Density");
     prm.leave_subsection();
     if (bulk_to_shear_ratio != 0.0 && bulk_to_shear_ratio <= 2.0 / 3.0 + 1e-12)
       throw InputError("parameter 'Material/Bulk to shear ratio': kappa/mu must be 0 "

@@ -1,9 +1,11 @@
+#include <softgrain/base/exceptions.h>
 #include <softgrain/scene/disk_packing.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <unordered_map>
 
 namespace softgrain
@@ -128,5 +130,80 @@ namespace softgrain
           return {};
       }
     return placed;
+  }
+} // namespace softgrain
+
+namespace softgrain
+{
+  void
+  SampleParameters::declare(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Sample");
+    prm.declare_entry("Number of particles",
+                      "64",
+                      Patterns::Integer(2, 100000),
+                      "N_p, the number of disks [-].");
+    prm.declare_entry("Diameter ratio",
+                      "1.5",
+                      Patterns::Double(1, 3),
+                      "d_max / d_min; diameters uniform in [d_min, ratio d_min], scaled "
+                      "to a mean of exactly 1 [-].");
+    prm.declare_entry(
+        "Initial solid fraction",
+        "0.7",
+        Patterns::Double(0.05, 0.9),
+        "Sets the square box: side^2 = total disk area / this. The disks are "
+        "deposited geometrically from the bottom (each at the lowest place touching "
+        "two supports); a fraction whose deposit does not fit in the box is an error "
+        "[-].");
+    prm.declare_entry("Random seed",
+                      "1",
+                      Patterns::Integer(0, 2147483647),
+                      "Seed of the diameters (mt19937_64); same seed, same sample [-].");
+    prm.leave_subsection();
+  }
+
+  void
+  SampleParameters::parse(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Sample");
+    n_particles    = prm.get_integer("Number of particles");
+    diameter_ratio = prm.get_double("Diameter ratio");
+    initial_phi    = prm.get_double("Initial solid fraction");
+    seed           = prm.get_integer("Random seed");
+    prm.leave_subsection();
+  }
+
+  Sample
+  make_sample(const SampleParameters &parameters)
+  {
+    const auto diameters = random_diameters(
+        parameters.n_particles, parameters.diameter_ratio, parameters.seed);
+    double area = 0;
+    for (const double d : diameters)
+      area += M_PI * d * d / 4;
+    Sample sample;
+    sample.side  = std::sqrt(area / parameters.initial_phi);
+    sample.d_min = *std::min_element(diameters.begin(), diameters.end());
+    sample.disks = deposit_disks(diameters, sample.side);
+    double top   = 0;
+    for (const auto &disk : sample.disks)
+      {
+        top = std::max(top, disk.centre[1] + 0.5 * disk.diameter);
+        sample.mean_diameter += disk.diameter / sample.disks.size();
+      }
+    if (sample.disks.size() != diameters.size() || top > sample.side)
+      {
+        std::ostringstream message;
+        message << "parameter 'Sample/Initial solid fraction' = "
+                << parameters.initial_phi
+                << " cannot be placed: the geometric deposit of "
+                << parameters.n_particles << " disks reaches a height of " << top
+                << " in a square box of side " << sample.side
+                << " (the deposit itself reaches phi ~0.8; lower the fraction)";
+        throw InputError(message.str());
+      }
+    return sample;
   }
 } // namespace softgrain

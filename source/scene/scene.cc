@@ -1,12 +1,29 @@
+#include <softgrain/analysis/bulk_modulus_models.h>
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/parameter_helpers.h>
+#include <softgrain/base/thread_limit.h>
+#include <softgrain/body/finite_element_parameters.h>
+#include <softgrain/contact/body_contact.h>
+#include <softgrain/contact/contact_solver.h>
+#include <softgrain/contact/rigid_wall.h>
+#include <softgrain/io/output_parameters.h>
+#include <softgrain/material/neo_hookean_plane_strain.h>
+#include <softgrain/scene/disk_packing.h>
+#include <softgrain/scene/equilibrium_criterion.h>
 #include <softgrain/scene/isotropic_compression_scene.h>
+#include <softgrain/scene/mesh_parameters.h>
 #include <softgrain/scene/pressure_programme.h>
+#include <softgrain/scene/refinement_study.h>
 #include <softgrain/scene/scene.h>
 #include <softgrain/scene/single_particle_scene.h>
+#include <softgrain/scene/time_step_controller.h>
 #include <softgrain/scene/verification_scene.h>
+#include <softgrain/solver/moreau_jean_parameters.h>
+#include <softgrain/solver/static_solver.h>
 
 #include <fstream>
 #include <iostream>
+#include <regex>
 
 namespace softgrain
 {
@@ -26,33 +43,27 @@ namespace softgrain
           "(convergence rates), single_particle (one disk compressed in a box by four "
           "walls), isotropic_compression (an assembly of disks compressed by four "
           "pressure-controlled walls: K(phi) and the paper's models).");
-      prm.declare_entry("Output directory",
-                        "out",
-                        Patterns::DirectoryName(),
-                        "Folder for statistics.csv, summary.json, convergence.csv and "
-                        "VTU/PVD files; created if missing.");
-      prm.enter_subsection("Output");
-      prm.declare_entry("Write VTU",
-                        "false",
-                        Patterns::Bool(),
-                        "Write a VTU file per converged step and a PVD index (ParaView), "
-                        "with the displacement and J - 1.");
-      prm.declare_entry("Progress interval",
-                        "100",
-                        Patterns::Integer(0, 100000000),
-                        "Steps between two progress lines inside a pressure level of "
-                        "the contact scenes (time split, forces, contacts); 0: only "
-                        "the line per level [-].");
-      prm.leave_subsection();
-      VerificationScene::declare(prm);
-      // shared by the contact scenes
+      // every subsection once, each by the struct that parses it
+      OutputParameters::declare(prm);
+      ThreadLimit::declare(prm);
+      MeshParameters::declare(prm);
+      RefinementStudy::declare(prm);
+      FiniteElementParameters::declare(prm);
+      NeoHookeanPlaneStrain::Parameters::declare(prm);
+      // the static scenes
+      StaticSolver<2>::Parameters::declare(prm);
+      verification_problems::declare(prm);
+      // the contact scenes
       PressureProgramme::declare(prm);
       EquilibriumCriterion::declare(prm);
-      MoreauJeanIntegrator::Parameters::declare(prm);
-      NlgsSolver::Parameters::declare(prm);
+      TimeStepController::Parameters::declare(prm);
+      MoreauJeanParameters::declare(prm);
+      ContactSolver::Parameters::declare(prm);
       WallParameters::declare(prm);
-      SingleParticleScene::declare(prm);
-      IsotropicCompressionScene::declare(prm);
+      SingleParticleScene::Parameters::declare(prm);
+      SampleParameters::declare(prm);
+      bulk_modulus_models::Parameters::declare(prm);
+      BodyContact::Parameters::declare(prm);
     }
 
     std::unique_ptr<Scene>
@@ -84,7 +95,21 @@ namespace softgrain
         }
       catch (const std::exception &exc)
         {
-          throw InputError(filename + ": " + exception_message(exc));
+          const std::string message = exception_message(exc);
+          // an entry that is no longer declared where the file sets it: if it moved,
+          // say where to
+          static const std::regex undeclared(
+              "Line <([0-9]+)> of file <([^>]+)>: No entry with name <([^>]+)> was "
+              "declared in the current subsection");
+          std::smatch match;
+          if (std::regex_search(message, match, undeclared))
+            {
+              const std::string moved =
+                  moved_parameter_message(match[2], std::stoul(match[1]), match[3]);
+              if (!moved.empty())
+                throw InputError(moved);
+            }
+          throw InputError(filename + ": " + message);
         }
     }
 

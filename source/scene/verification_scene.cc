@@ -1,5 +1,4 @@
 #include <softgrain/base/exceptions.h>
-#include <softgrain/base/parameter_helpers.h>
 #include <softgrain/io/csv_table.h>
 #include <softgrain/io/json_summary.h>
 #include <softgrain/scene/verification_errors.h>
@@ -16,50 +15,14 @@
 
 namespace softgrain
 {
-  void
-  VerificationScene::declare(ParameterHandler &prm)
-  {
-    prm.enter_subsection("Mesh");
-    prm.declare_entry("Global refinement",
-                      "2",
-                      Patterns::Integer(0, 10),
-                      "Uniform refinements of the scene's coarse mesh [-].");
-    prm.declare_entry("Maximum DoFs",
-                      "2000000",
-                      Patterns::Double(1, 1e9),
-                      "Largest displacement system a run may build [-]; larger requests "
-                      "are refused before anything is written.");
-    prm.leave_subsection();
-    prm.enter_subsection("Refinement study");
-    prm.declare_entry("Enabled",
-                      "false",
-                      Patterns::Bool(),
-                      "Run every (degree, refinement) pair and write convergence.csv "
-                      "instead of a single run.");
-    prm.declare_entry("Degrees",
-                      "1,2,3,4",
-                      Patterns::List(Patterns::Integer(1, 4)),
-                      "Element degrees k of the study [-].");
-    prm.declare_entry("Refinements",
-                      "0,1,2,3",
-                      Patterns::List(Patterns::Integer(0, 10)),
-                      "Refinement levels of the study [-], for every degree.");
-    prm.leave_subsection();
-    FiniteElementParameters::declare(prm);
-    NeoHookeanPlaneStrain::Parameters::declare(prm);
-    StaticSolver<2>::Parameters::declare(prm);
-    verification_problems::declare(prm);
-  }
-
   VerificationScene::VerificationScene(ParameterHandler &prm, std::ostream *log_stream)
       : scene_name(prm.get("Scene"))
       , output(prm.get("Output directory"))
       , law(1, 1)
       , log(log_stream)
   {
-    prm.enter_subsection("Output");
-    write_vtu = prm.get_bool("Write VTU");
-    prm.leave_subsection();
+    output_parameters.parse(prm);
+    threads.parse(prm);
 
     NeoHookeanPlaneStrain::Parameters material_parameters;
     material_parameters.parse(prm);
@@ -67,27 +30,14 @@ namespace softgrain
     fe_parameters.parse(prm);
     solver_parameters.parse(prm);
 
-    prm.enter_subsection("Mesh");
-    refinement = prm.get_integer("Global refinement");
-    max_dofs   = prm.get_double("Maximum DoFs");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Refinement study");
-    const bool enabled = prm.get_bool("Enabled");
-    const auto degrees =
-        parse_unsigned_list(prm.get("Degrees"), "Refinement study/Degrees", 1, 4);
-    const auto levels = parse_unsigned_list(
-        prm.get("Refinements"), "Refinement study/Refinements", 0, 10);
-    prm.leave_subsection();
-    if (enabled)
-      for (const unsigned int k : degrees)
-        for (const unsigned int r : levels)
-          cases.emplace_back(k, r);
+    mesh.parse(prm);
+    study.parse(prm);
+    cases = study.cases;
 
     problem = verification_problems::create(scene_name, prm, law);
 
     if (cases.empty())
-      check_size(fe_parameters.degree, refinement);
+      check_size(fe_parameters.degree, mesh.refinement);
     for (const auto &[k, r] : cases)
       check_size(k, r);
   }
@@ -101,12 +51,12 @@ namespace softgrain
     problem->make_mesh(coarse, 0);
     const double cells = coarse.n_active_cells() * std::pow(4.0, level);
     const double dofs  = 2.0 * std::pow(degree * std::sqrt(cells) + 1.0, 2.0);
-    if (dofs > max_dofs)
+    if (dofs > mesh.max_dofs)
       {
         std::ostringstream s;
         s << "parameter 'Mesh/Global refinement' (or 'Refinement study/Refinements') = "
           << level << " with degree " << degree << " gives about " << dofs
-          << " DoFs, above 'Mesh/Maximum DoFs' = " << max_dofs;
+          << " DoFs, above 'Mesh/Maximum DoFs' = " << mesh.max_dofs;
         throw InputError(s.str());
       }
   }
@@ -159,7 +109,7 @@ namespace softgrain
       statistics.set("cuts", report.cuts_so_far);
       statistics.set(problem->quantity_name(), problem->quantity(body));
       output.write_atomically("statistics.csv", statistics.to_string());
-      if (write_vtu)
+      if (output_parameters.write_vtu)
         {
           std::ostringstream name;
           name << "solution-" << std::setw(4) << std::setfill('0') << report.step
@@ -238,13 +188,14 @@ namespace softgrain
   void
   VerificationScene::run()
   {
+    threads.apply();
     output.create();
     if (cases.empty())
       {
         if (log)
           *log << scene_name << ": degree " << fe_parameters.degree << ", refinement "
-               << refinement << std::endl;
-        const CaseResult r = run_case(fe_parameters.degree, refinement, true);
+               << mesh.refinement << std::endl;
+        const CaseResult r = run_case(fe_parameters.degree, mesh.refinement, true);
         if (log)
           *log << problem->quantity_name() << " = " << std::setprecision(10) << r.quantity
                << "  (reference " << r.reference << ", error " << r.error_quantity

@@ -93,6 +93,20 @@ subsection Walls
   set Mode = velocity
 end'
 
+# parameters that moved: the message names the new place (prm files of older versions)
+expect_input_error moved_time_step "has moved to 'Time step control/Time step'" \
+'set Scene = single_particle
+set Output directory = out
+subsection Time integration
+  set Theta = 1
+  set Time step = 3
+end'
+
+printf 'subsection Time integration\n  # a comment\n  set Density = 2\nend\n' > included.prm
+expect_input_error moved_density_in_include "included.prm:3: parameter 'Time integration/Density' has moved to 'Material/Density'" \
+'set Output directory = out
+include included.prm'
+
 # unreadable file
 "$softgrain" does_not_exist.prm > /dev/null 2> stderr.txt
 status=$?
@@ -124,5 +138,5 @@ echo "precious" > solution.csv
 expect_cli_error fc2d_output_kept "tolerance" --solve-fc2d good.dat --tolerance 7 --output solution.csv
 [ "$(cat solution.csv)" = "precious" ] || { echo "FAIL fc2d_output_kept: overwritten"; failures=$((failures+1)); }
 
-echo "$((14 - failures)) passed, $failures failed"
+echo "$((16 - failures)) passed, $failures failed"
 [ "$failures" = 0 ]

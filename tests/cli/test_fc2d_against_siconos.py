@@ -1,8 +1,8 @@
 #!/usr/bin/python3
-"""softgrain --solve-fc2d on every problem in ../shared/fc2d/, checked against an
+"""softgrain --solve-fc2d on every problem of the fc2d folder (CMake: SOFTGRAIN_FC2D_DIR), checked against an
 independent solve of the same problem by another method (Siconos: enumeration for the
 2-contact problem, Lemke's pivoting method for the others). Compares the natural-map
-errors (both measured the same way, DESIGN.md) and the velocities u = W r + q, not the
+errors (both measured the same way, doc/contact.md) and the velocities u = W r + q, not the
 impulses (W is singular, so r is not unique).
 
 usage: test_fc2d_against_siconos.py SOFTGRAIN FC2D_FOLDER

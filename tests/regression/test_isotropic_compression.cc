@@ -142,7 +142,7 @@ TEST(IsotropicCompression, FrictionalLevelsSettle)
   ASSERT_EQ(levels.size(), 6u);
   expect_equilibrium_checks(levels, 1e-2);
   for (std::size_t l = 1; l < levels.size(); ++l)
-    EXPECT_LT(levels[l].steps, 500u) << "level " << l + 1;
+    EXPECT_LT(levels[l].run.steps, 500u) << "level " << l + 1;
 }
 
 TEST(IsotropicCompression, OneAndTwoThreadsGiveTheSameStatistics)
@@ -161,9 +161,9 @@ TEST(IsotropicCompression, OneAndTwoThreadsGiveTheSameStatistics)
       EXPECT_EQ(one[l].phi, two[l].phi);
       EXPECT_EQ(one[l].granular.pressure, two[l].granular.pressure);
       EXPECT_EQ(one[l].granular.pairs, two[l].granular.pairs);
-      EXPECT_EQ(one[l].steps, two[l].steps);
-      EXPECT_EQ(one[l].newton_iterations, two[l].newton_iterations);
-      EXPECT_EQ(one[l].nlgs_iterations, two[l].nlgs_iterations);
+      EXPECT_EQ(one[l].run.steps, two[l].run.steps);
+      EXPECT_EQ(one[l].run.newton_iterations, two[l].run.newton_iterations);
+      EXPECT_EQ(one[l].run.nlgs_sweeps, two[l].run.nlgs_sweeps);
     }
 }
 
@@ -225,9 +225,9 @@ TEST(IsotropicCompression, KeptFactorisationsReachTheSameEquilibria)
                   0.02 * fresh[l].granular.pressure);
       EXPECT_EQ(kept[l].granular.pairs, fresh[l].granular.pairs);
       // without reuse every attempted step factorises all 9 bodies
-      EXPECT_GE(fresh[l].body_factorisations, 9 * fresh[l].steps);
-      kept_factorisations += kept[l].body_factorisations;
-      kept_steps += kept[l].steps + kept[l].cuts;
+      EXPECT_GE(fresh[l].run.work.body_factorisations, 9 * fresh[l].run.steps);
+      kept_factorisations += kept[l].run.work.body_factorisations;
+      kept_steps += kept[l].run.steps + kept[l].run.cuts;
     }
   // 40 % on this sample (55 % before the kept matrix turned with the body; steps of
   // bodies whose pressure changes are refactorised), 1.0 if nothing were kept

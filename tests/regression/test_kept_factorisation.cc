@@ -59,19 +59,14 @@ namespace
     body_meshes::disk(body.triangulation(), Point<2>(0, 0), 0.5, 1);
     body.setup();
     std::vector<RigidWall>           walls;
+    const double                     h = 4, density = 1;
     MoreauJeanIntegrator::Parameters parameters;
-    parameters.time_step         = 4;
     parameters.theta             = 1;
-    parameters.density           = 1;
     parameters.linearly_implicit = true;
     parameters.max_mass_shift    = 1e4;
     parameters.tangent_reuse     = reuse;
-    MoreauJeanIntegrator integrator(body,
-                                    walls,
-                                    parameters,
-                                    NlgsSolver::Parameters(),
-                                    LinearSolver::Parameters(),
-                                    1.0);
+    MoreauJeanIntegrator integrator(
+        body, walls, density, parameters, ContactSolver::Parameters(), 1.0);
     VectorTools::interpolate(body.mapping(),
                              body.dof_handler(),
                              SpinAndShear(omega, 0.02 * omega),
@@ -127,9 +122,9 @@ namespace
     History history;
     for (unsigned int n = 0; n < steps; ++n)
       {
-        const auto report = integrator.step(parameters.time_step);
+        const auto report = integrator.step(h);
         EXPECT_TRUE(report.converged) << report.failure;
-        history.factorisations += report.body_factorisations;
+        history.factorisations += report.work.body_factorisations;
         history.omega.push_back(angular_velocity());
         history.area_change.push_back(body.current_volume(body.displacement()) / area_0 -
                                       1);

@@ -80,8 +80,8 @@ TEST(SingleParticle, EquilibriumIndependentOfTimeStepDensityAndWallMass)
     EXPECT_GT(reference.levels[l].phi, reference.levels[l - 1].phi);
 
   const std::vector<std::pair<std::string, std::string>> variants = {
-      {"time step 1", set("Time integration", "Time step", "1")},
-      {"density 5", set("Time integration", "Density", "5")},
+      {"time step 1", set("Time step control", "Time step", "1")},
+      {"density 5", set("Material", "Density", "5")},
       {"wall mass 0.1", set("Walls", "Mass", "0.1")},
       {"wall mass 0.001", set("Walls", "Mass", "0.001")},
       // one Newton iteration per step, indefinite A shifted: the same states at rest

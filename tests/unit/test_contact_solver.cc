@@ -1,6 +1,7 @@
 // The contact solver: the exact local 2x2 Signorini-Coulomb solve, the fc2d reader and
-// the NLGS on the real Siconos problems in ../shared/fc2d/, each checked against an
-// independent solve (enumeration of all status combinations, or the trivial solution).
+// the NLGS on the real Siconos problems of the fc2d folder (SOFTGRAIN_FC2D_DIR), each
+// checked against an independent solve (enumeration of all status combinations, or the
+// trivial solution).
 #include <softgrain/base/exceptions.h>
 #include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/friction_contact_problem.h>
@@ -19,10 +20,10 @@ using namespace softgrain;
 
 namespace
 {
-  const std::string fc2d_folder = std::string(SOFTGRAIN_SOURCE_DIR) + "/../shared/fc2d/";
+  const std::string fc2d_folder = std::string(SOFTGRAIN_FC2D_DIR) + "/";
 
-  /// The problem file, or an empty string (the test then skips) where the shared folder
-  /// is absent.
+  /// The problem file, or an empty string (the test then skips, naming the folder)
+  /// where the fc2d folder is absent.
   std::string
   fc2d_file(const std::string &name)
   {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <vector>
 
 namespace softgrain
@@ -63,5 +65,38 @@ namespace softgrain
     /// 1 - sum (y - model)^2 / sum (y - mean y)^2.
     double
     r_squared(const std::vector<double> &y, const std::vector<double> &model);
+
+    /// subsection "Analysis": the constants of Eq. (k2) and where the models are
+    /// compared with the measured K.
+    struct Parameters
+    {
+      double b        = 0.133; ///< the single-particle law's b
+      double k        = 5;     ///< of Z - Z_0 = k (phi - phi_0)^alpha
+      double alpha    = 0.5;
+      double fit_from = 0.85; ///< phi_max fitted and R^2 measured above this phi
+
+      static void
+      declare(dealii::ParameterHandler &prm);
+      void
+      parse(dealii::ParameterHandler &prm);
+    };
+
+    /// The paper's analysis of a compression's levels: K/E by finite differences,
+    /// Z_0 and phi_0 of the first level, the fit of Z - Z_0, phi_max of Eq. (k2)
+    /// fitted above fit_from, and the R^2 of both models there.
+    struct Assessment
+    {
+      std::vector<double> K_over_E;
+      double              phi_0 = 0, Z_0 = 0;
+      CoordinationFit     coordination;
+      MaximumFractionFit  maximum;
+      unsigned int        points_above = 0; ///< levels with phi > fit_from, K > 0
+      double              R2_k1 = 0, R2_k2 = 0;
+    };
+    Assessment
+    assess(const std::vector<double> &phi,
+           const std::vector<double> &P_over_E,
+           const std::vector<double> &Z,
+           const Parameters          &parameters);
   } // namespace bulk_modulus_models
 } // namespace softgrain

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <softgrain/body/finite_element_parameters.h>
 #include <softgrain/material/neo_hookean_plane_strain.h>
 
 #include <deal.II/base/function.h>
@@ -24,34 +25,6 @@
 namespace softgrain
 {
   using namespace dealii;
-
-  enum class Formulation
-  {
-    /// u-p-J, Q_k x DGP_{k-1} x DGP_{k-1}, pressure and dilatation condensed per cell
-    three_field,
-    /// pure displacement Q_k (locks when nearly incompressible)
-    displacement
-  };
-
-  /// Discretisation of one body (prm subsection "Finite element").
-  struct FiniteElementParameters
-  {
-    Formulation  formulation      = Formulation::three_field;
-    unsigned int degree           = 2;
-    unsigned int mapping_degree   = 0; ///< 0: same as the element degree
-    unsigned int extra_quadrature = 0; ///< Gauss points per direction beyond k+1
-
-    static void
-    declare(ParameterHandler &prm);
-    void
-    parse(ParameterHandler &prm);
-
-    unsigned int
-    effective_mapping_degree() const
-    {
-      return mapping_degree == 0 ? degree : mapping_degree;
-    }
-  };
 
   /// Dead loads on a body, scaled by a load factor: a body force per reference
   /// volume and tractions per reference boundary length on boundary ids.

@@ -50,7 +50,7 @@ namespace softgrain
   FrictionContactProblem
   read_fc2d(const std::string &path);
 
-  /// The natural-map residual of DESIGN.md (Siconos fc2d with De Saxce's shift):
+  /// The natural-map residual (doc/contact.md) (Siconos fc2d with De Saxce's shift):
   /// e_i = r_i - P_K(r_i - (u_i + mu_i |u_t,i| e_n)),
   /// error = ||e|| / max(||r||, ||u||, ||q||) (||q|| or q_scale; absolute when all
   /// three vanish).

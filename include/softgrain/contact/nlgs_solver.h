@@ -2,38 +2,22 @@
 
 #include <softgrain/contact/friction_contact_problem.h>
 
-#include <deal.II/base/parameter_handler.h>
-
-#include <string>
-
 namespace softgrain
 {
   /// Non-linear Gauss-Seidel over the contacts of a FrictionContactProblem (Moreau,
   /// Jean): each contact's 2x2 Signorini-Coulomb problem is solved exactly with the
-  /// others frozen, sweeps repeat until the natural-map error (DESIGN.md) is below the
-  /// tolerance. One sweep costs O(nnz(W)).
+  /// others frozen, sweeps repeat until the natural-map error (doc/contact.md) is below
+  /// the tolerance. One sweep costs O(nnz(W)).
   class NlgsSolver
   {
   public:
+    /// set by ContactSolver::Parameters (subsection "Contact solver") or the caller
     struct Parameters
     {
-      double       tolerance      = 1e-8;
+      double       tolerance      = 1e-8; ///< natural-map error [-]
       unsigned int max_iterations = 10000;
       double       relaxation     = 1.0;
-      unsigned int check_interval = 1;
-      /// nlgs; lemke (exact pivoting, dense, small contact sets); auto (Lemke up to
-      /// 'Lemke maximum contacts' contacts, NLGS beyond and as fallback)
-      std::string  method             = "auto";
-      unsigned int lemke_max_contacts = 300;
-      /// compliance added to W's diagonal in time steps, relative to its mean
-      /// diagonal entry (nearly dependent two-pass rows at notches) [-]
-      double regularisation = 1e-10;
-
-      /// subsection "Contact solver"
-      static void
-      declare(dealii::ParameterHandler &prm);
-      void
-      parse(dealii::ParameterHandler &prm);
+      unsigned int check_interval = 1; ///< sweeps between two error evaluations
     };
 
     struct Result

@@ -9,7 +9,7 @@ namespace softgrain
 {
   using dealii::Tensor;
 
-  /// Nearly incompressible neo-Hookean solid in plane strain (DESIGN.md section 3):
+  /// Nearly incompressible neo-Hookean solid in plane strain (doc/formulation.md):
   /// the 3D deformation gradient has F33 = 1, J = det F, I1 = tr C_2D + 1 and
   ///   psi(F) = mu/2 (J^(-2/3) I1 - 3) + U(J),   U(J) = kappa/4 (J^2 - 1 - 2 ln J).
   /// Written once as an energy (energy(), templated for automatic differentiation);
@@ -25,6 +25,8 @@ namespace softgrain
       double young_modulus       = 1.0;
       double poisson_ratio       = 0.4999;
       double bulk_to_shear_ratio = 0.0;
+      /// mass density per unit thickness [kg/m^2] (the contact scenes' inertia)
+      double density = 1.0;
 
       static void
       declare(dealii::ParameterHandler &prm);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
 #include <vector>
@@ -27,4 +28,28 @@ namespace softgrain
   /// built from it directly, so the sequence is the same on every platform).
   std::vector<double>
   random_diameters(unsigned int n, double ratio, unsigned long seed);
+
+  /// subsection "Sample": a polydisperse sample of disks deposited in a square box.
+  struct SampleParameters
+  {
+    unsigned int  n_particles    = 64;
+    double        diameter_ratio = 1.5;
+    double        initial_phi    = 0.7; ///< total disk area / box area
+    unsigned long seed           = 1;
+
+    static void
+    declare(dealii::ParameterHandler &prm);
+    void
+    parse(dealii::ParameterHandler &prm);
+  };
+
+  /// The disks (random_diameters, deposit_disks) in the square box [0, side]^2.
+  struct Sample
+  {
+    std::vector<Disk> disks;
+    double            side = 0, d_min = 0, mean_diameter = 0;
+  };
+  /// Throws InputError if the deposit does not fit in the box.
+  Sample
+  make_sample(const SampleParameters &parameters);
 } // namespace softgrain

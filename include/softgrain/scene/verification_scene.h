@@ -1,7 +1,11 @@
 #pragma once
 
+#include <softgrain/base/thread_limit.h>
 #include <softgrain/body/deformable_body.h>
 #include <softgrain/io/output_directory.h>
+#include <softgrain/io/output_parameters.h>
+#include <softgrain/scene/mesh_parameters.h>
+#include <softgrain/scene/refinement_study.h>
 #include <softgrain/scene/scene.h>
 #include <softgrain/scene/verification_problem.h>
 #include <softgrain/solver/static_solver.h>
@@ -43,9 +47,6 @@ namespace softgrain
       double       total_seconds     = 0;
     };
 
-    static void
-    declare(ParameterHandler &prm);
-
     /// Parses and checks everything (throws InputError); touches no file.
     VerificationScene(ParameterHandler &prm, std::ostream *log);
     ~VerificationScene() override;
@@ -77,12 +78,13 @@ namespace softgrain
 
     std::string                                        scene_name;
     OutputDirectory                                    output;
-    bool                                               write_vtu = false;
+    OutputParameters                                   output_parameters;
+    ThreadLimit                                        threads;
+    MeshParameters                                     mesh;
+    RefinementStudy                                    study;
     NeoHookeanPlaneStrain                              law;
     FiniteElementParameters                            fe_parameters;
     StaticSolver<2>::Parameters                        solver_parameters;
-    unsigned int                                       refinement = 0;
-    double                                             max_dofs   = 0;
     std::vector<std::pair<unsigned int, unsigned int>> cases;
     std::unique_ptr<VerificationProblem>               problem;
     std::ostream                                      *log;

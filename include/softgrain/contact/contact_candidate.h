@@ -1,0 +1,78 @@
+#pragma once
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <Eigen/Dense>
+
+#include <map>
+#include <tuple>
+#include <vector>
+
+namespace softgrain
+{
+  using dealii::Point;
+  using dealii::Tensor;
+
+  /// One contact: boundary node @p node of body @p body against wall @p wall, or
+  /// (wall < 0) against the segment (segment, segment + 1) of body @p other at the
+  /// parameter @p xi along it. @p normal points from the antagonist to the node.
+  struct Contact
+  {
+    unsigned int    body = 0, node = 0;
+    int             wall  = -1;
+    unsigned int    other = 0, segment = 0;
+    double          xi = 0;
+    Tensor<1, 2>    normal;
+    Eigen::Vector2d r = Eigen::Vector2d::Zero(); ///< impulse (normal, tangent) [N s/m]
+    /// r / h of the step that produced it (normal, tangent) [N/m]: the force to use in
+    /// stresses (the caller's next h may differ from the last step's)
+    Eigen::Vector2d force = Eigen::Vector2d::Zero();
+    double          gap   = 0; ///< at the end of the step [m]
+  };
+
+  /// One term of a contact's H: the velocity of boundary node (body, node) times
+  /// the coefficient (1 for the contact's own node, minus a master weight otherwise).
+  struct ContactTerm
+  {
+    unsigned int body = 0, node = 0;
+    double       coefficient = 0;
+  };
+
+  /// A contact found by the detection at the start of a step, with its linearised gap
+  /// and the nodes whose velocities make its relative velocity.
+  struct ContactCandidate
+  {
+    /// the node, then up to four master nodes (the two ends of a segment, or the four
+    /// vertices of a Catmull-Rom span)
+    static constexpr unsigned int max_terms = 5;
+
+    Contact     contact;
+    double      gap0    = 0; ///< g + h (1 - theta) dg/dt at the start: the gap offset [m]
+    double      mu      = 0; ///< Coulomb coefficient [-]
+    unsigned    n_terms = 0;
+    ContactTerm terms[max_terms];
+  };
+
+  /// What identifies a contact from one step to the next (its warm start): the node,
+  /// and its wall or its master body and segment.
+  using ContactKey =
+      std::tuple<unsigned int, unsigned int, int, unsigned int, unsigned int>;
+  ContactKey
+  contact_key(const Contact &c);
+
+  /// A node and its antagonist: (body, node, wall), or (body, node, -1 - other body)
+  /// for a node against another body (any of its segments).
+  using NodeAntagonist = std::tuple<unsigned int, unsigned int, int>;
+  NodeAntagonist
+  node_antagonist(const Contact &c);
+
+  /// Each candidate of @p from replaces the one of the same key in @p into, or is
+  /// appended (in the order of @p from).
+  void
+  merge_by_key(std::vector<ContactCandidate>       &into,
+               const std::vector<ContactCandidate> &from);
+
+  /// The impulses of the last step by contact key: the warm start of the next.
+  using WarmStart = std::map<ContactKey, Eigen::Vector2d>;
+} // namespace softgrain

@@ -1,0 +1,79 @@
+#pragma once
+
+#include <softgrain/contact/body_contact.h>
+#include <softgrain/contact/contact_candidate.h>
+#include <softgrain/contact/rigid_wall.h>
+
+#include <deal.II/base/bounding_box.h>
+
+#include <set>
+#include <vector>
+
+namespace softgrain
+{
+  /// Where the boundary nodes of one body are and how fast they move (the detection's
+  /// view of a body: its boundary polygon, counter-clockwise).
+  struct BoundaryKinematics
+  {
+    std::vector<Point<2>>     position;
+    std::vector<Tensor<1, 2>> velocity;
+  };
+
+  /// Finds the contact candidates of a step of length h: node-to-wall pairs, and
+  /// node-to-segment pairs between bodies (broad phase on the polygons' boxes, then
+  /// the closest segment or Catmull-Rom span; both segments at a reflex vertex).
+  /// A pair is a candidate if its gap is below the alert distance plus twice the
+  /// distance its approach velocity covers in the step; a pressure wall that the last
+  /// step's contacts did not hold widens its reach by its free flight.
+  class ContactDetection
+  {
+  public:
+    struct Settings
+    {
+      double                  theta = 1; ///< Moreau-Jean theta (for the gap offsets) [-]
+      double                  alert_distance = 0; ///< [m]
+      double                  length_scale   = 1; ///< the body size d [m]
+      BodyContact::Parameters body_contact;
+    };
+
+    /// A node deeper than this fraction of the body size inside another body's
+    /// polygon is no candidate: its closest segment may be on the far side.
+    static constexpr double trusted_depth_fraction = 0.1;
+
+    explicit ContactDetection(const Settings &settings);
+
+    /// The candidates at the given state: pairs within reach of a step @p h, and the
+    /// @p forced ones whatever their gap. @p wall_force: the walls' contact force of
+    /// the last step [N/m]. @p too_deep, if given, gets the depth of the deepest node
+    /// that is too deep to be trusted (0 if none).
+    std::vector<ContactCandidate>
+    detect(const std::vector<BoundaryKinematics> &bodies,
+           const std::vector<RigidWall>          &walls,
+           const std::vector<double>             &wall_force,
+           double                                 h,
+           const std::set<NodeAntagonist>        &forced   = {},
+           double                                *too_deep = nullptr) const;
+
+  private:
+    void
+    add_wall_candidates(const std::vector<BoundaryKinematics> &bodies,
+                        const std::vector<RigidWall>          &walls,
+                        const std::vector<double>             &wall_force,
+                        double                                 h,
+                        const std::set<NodeAntagonist>        &forced,
+                        std::vector<ContactCandidate>         &candidates) const;
+    /// the nodes of body @p i against the boundary of body @p j
+    void
+    add_body_candidates(const std::vector<BoundaryKinematics> &bodies,
+                        unsigned int                           i,
+                        unsigned int                           j,
+                        double                                 h,
+                        double                                 reach,
+                        const dealii::BoundingBox<2>          &box_j,
+                        const std::set<NodeAntagonist>        &forced,
+                        double                                *too_deep,
+                        std::vector<ContactCandidate>         &candidates) const;
+
+    Settings settings;
+  };
+} // namespace softgrain

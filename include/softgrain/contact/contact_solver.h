@@ -1,0 +1,73 @@
+#pragma once
+
+#include <softgrain/contact/friction_contact_problem.h>
+#include <softgrain/contact/nlgs_solver.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace softgrain
+{
+  /// The contact problem of a time step, handed to the solver that suits it.
+  /// Method auto: a frictionless problem goes to the primal-dual active set method
+  /// first (sparse, exact), then to Lemke where that fails and the LCP is small; a
+  /// frictional one to Lemke up to 'Lemke maximum contacts' LCP unknowns (one per
+  /// frictionless contact, four per frictional one); the NLGS takes what is left and
+  /// is the fallback. The direct methods solve W + eps I (Regularisation); a better
+  /// iterate than the warm start that misses the tolerance is kept as the NLGS's start.
+  class ContactSolver
+  {
+  public:
+    enum class Method
+    {
+      automatic,
+      nlgs,
+      lemke
+    };
+
+    /// subsection "Contact solver"
+    struct Parameters
+    {
+      Method                 method             = Method::automatic;
+      double                 tolerance          = 1e-8;
+      unsigned int           lemke_max_contacts = 300;
+      double                 regularisation     = 1e-10;
+      NlgsSolver::Parameters nlgs; ///< sweeps and relaxation; its tolerance is the above
+
+      static void
+      declare(dealii::ParameterHandler &prm);
+      void
+      parse(dealii::ParameterHandler &prm);
+    };
+
+    struct Result
+    {
+      bool         converged   = false;
+      double       error       = 0; ///< natural-map error (of the method that answered)
+      unsigned int nlgs_sweeps = 0;
+      /// sets the active set methods solved, those of the primal fallback, and their
+      /// factorisations
+      unsigned int active_set_iterations = 0, primal_iterations = 0,
+                   active_set_factorisations = 0;
+    };
+
+    explicit ContactSolver(const Parameters &parameters);
+
+    /// Solves @p problem; @p r: warm start on entry (of the problem's size),
+    /// impulses on return.
+    Result
+    solve(const FrictionContactProblem &problem, Eigen::VectorXd &r) const;
+
+  private:
+    /// the direct methods on @p p (W, or W regularised), the error measured on p;
+    /// true if one met the tolerance (r is then its answer)
+    bool
+    solve_directly(const FrictionContactProblem &p,
+                   Eigen::VectorXd              &r,
+                   Result                       &result) const;
+
+    Parameters settings;
+    NlgsSolver nlgs;
+  };
+} // namespace softgrain

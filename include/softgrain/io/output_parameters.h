@@ -1,0 +1,22 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace softgrain
+{
+  /// Where and what a run writes: the top-level "Output directory" and the
+  /// subsection "Output".
+  struct OutputParameters
+  {
+    std::string  directory         = "out";
+    bool         write_vtu         = false;
+    unsigned int progress_interval = 100; ///< steps between progress lines, 0: none
+
+    static void
+    declare(dealii::ParameterHandler &prm);
+    void
+    parse(dealii::ParameterHandler &prm);
+  };
+} // namespace softgrain

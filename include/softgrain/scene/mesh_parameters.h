@@ -1,0 +1,24 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace softgrain
+{
+  /// subsection "Mesh": the uniform refinement of a scene's coarse mesh and the
+  /// largest system a run may build.
+  struct MeshParameters
+  {
+    unsigned int refinement = 2;
+    double       max_dofs   = 2e6;
+
+    static void
+    declare(dealii::ParameterHandler &prm);
+    void
+    parse(dealii::ParameterHandler &prm);
+
+    /// DoFs of a Q_k disk (body_meshes::disk, 5 cells) after @p refinements: an
+    /// estimate for checking 'Mesh/Maximum DoFs' before anything is built.
+    static double
+    disk_dofs(unsigned int k, unsigned int refinements);
+  };
+} // namespace softgrain

@@ -1,0 +1,197 @@
+#include <softgrain/contact/broad_phase.h>
+#include <softgrain/contact/contact_detection.h>
+
+#include <algorithm>
+
+namespace softgrain
+{
+  ContactDetection::ContactDetection(const Settings &settings_)
+      : settings(settings_)
+  {
+  }
+
+  std::vector<ContactCandidate>
+  ContactDetection::detect(const std::vector<BoundaryKinematics> &bodies,
+                           const std::vector<RigidWall>          &walls,
+                           const std::vector<double>             &wall_force,
+                           const double                           h,
+                           const std::set<NodeAntagonist>        &forced,
+                           double                                *too_deep) const
+  {
+    if (too_deep)
+      *too_deep = 0;
+    std::vector<ContactCandidate> candidates;
+    add_wall_candidates(bodies, walls, wall_force, h, forced, candidates);
+    if (!settings.body_contact.enabled || bodies.size() < 2)
+      return candidates;
+
+    // broad phase on the boxes of the boundary polygons
+    std::vector<dealii::BoundingBox<2>> boxes;
+    double                              fastest = 0; // node speed [m/s]
+    for (const auto &body : bodies)
+      {
+        for (const auto &v : body.velocity)
+          fastest = std::max(fastest, v.norm());
+        boxes.emplace_back(body.position);
+      }
+    // two nodes approaching each other at most at 2 x fastest, over twice the step
+    const double reach = settings.alert_distance + 4 * h * fastest;
+    for (const auto &[i, j] : overlapping_pairs(boxes, reach))
+      {
+        add_body_candidates(
+            bodies, i, j, h, reach, boxes[j], forced, too_deep, candidates);
+        if (settings.body_contact.two_passes)
+          add_body_candidates(
+              bodies, j, i, h, reach, boxes[i], forced, too_deep, candidates);
+      }
+    return candidates;
+  }
+
+  void
+  ContactDetection::add_wall_candidates(const std::vector<BoundaryKinematics> &bodies,
+                                        const std::vector<RigidWall>          &walls,
+                                        const std::vector<double>             &wall_force,
+                                        const double                           h,
+                                        const std::set<NodeAntagonist>        &forced,
+                                        std::vector<ContactCandidate> &candidates) const
+  {
+    const double alert = settings.alert_distance;
+    // a wall that may approach by more than the alert distance during the step (a
+    // light pressure wall, a fast velocity wall) widens its own search
+    std::vector<double> wall_reach(walls.size(), alert);
+    for (unsigned int w = 0; w < walls.size(); ++w)
+      {
+        const RigidWall &wall     = walls[w];
+        double           approach = std::max(wall.velocity, 0.0);
+        // free flight only where the contacts of the last step did not hold the wall
+        if (wall.mode == RigidWall::Mode::pressure &&
+            wall_force[w] < 0.5 * wall.applied_force())
+          approach += h * wall.applied_force() / wall.mass;
+        else if (wall.mode == RigidWall::Mode::velocity)
+          approach = std::max(wall.prescribed_velocity(h), 0.0);
+        wall_reach[w] += h * approach;
+      }
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      for (unsigned int a = 0; a < bodies[b].position.size(); ++a)
+        {
+          const Point<2>     &x = bodies[b].position[a];
+          const Tensor<1, 2> &v = bodies[b].velocity[a];
+          for (unsigned int w = 0; w < walls.size(); ++w)
+            {
+              const double g    = walls[w].gap(x);
+              const double rate = walls[w].normal * v - walls[w].velocity;
+              if (g < wall_reach[w] + 2 * h * std::max(-rate, 0.0) ||
+                  forced.count({b, a, static_cast<int>(w)}) > 0)
+                {
+                  ContactCandidate c;
+                  c.contact.body   = b;
+                  c.contact.node   = a;
+                  c.contact.wall   = w;
+                  c.contact.normal = walls[w].normal;
+                  c.gap0           = g + h * (1 - settings.theta) * rate;
+                  c.mu             = walls[w].friction;
+                  c.n_terms        = 1;
+                  c.terms[0]       = {b, a, 1.0};
+                  candidates.push_back(c);
+                }
+            }
+        }
+  }
+
+  void
+  ContactDetection::add_body_candidates(const std::vector<BoundaryKinematics> &bodies,
+                                        const unsigned int                     i,
+                                        const unsigned int                     j,
+                                        const double                           h,
+                                        const double                           reach,
+                                        const dealii::BoundingBox<2>          &box_j,
+                                        const std::set<NodeAntagonist>        &forced,
+                                        double                                *too_deep,
+                                        std::vector<ContactCandidate> &candidates) const
+  {
+    const double                 alert   = settings.alert_distance;
+    const std::vector<Point<2>> &polygon = bodies[j].position;
+    const unsigned int           n_j     = polygon.size();
+    // a node deeper than a tenth of the body size is not a contact we can trust (it
+    // may be nearer another side of the polygon); not the alert distance, which may
+    // be smaller than one step's penetration at high pressure
+    const double trusted =
+        std::max(alert, trusted_depth_fraction * settings.length_scale);
+    auto box = box_j;
+    box.extend(reach);
+    for (unsigned int a = 0; a < bodies[i].position.size(); ++a)
+      {
+        const Point<2> &x = bodies[i].position[a];
+        const bool      must =
+            !forced.empty() && forced.count({i, a, -1 - static_cast<int>(j)}) > 0;
+        if (!must && !box.point_inside(x))
+          continue;
+        // the master points and their weights: the segment's ends, or the four spline
+        // vertices s - 1 .. s + 2
+        BodyContact::SplineProjection p;
+        unsigned int                  n_master = 2, master[4];
+        if (settings.body_contact.spline_surface)
+          {
+            p        = BodyContact::project_on_spline(x, polygon);
+            n_master = 4;
+            for (unsigned int k = 0; k < 4; ++k)
+              master[k] = (p.segment + n_j - 1 + k) % n_j;
+          }
+        else
+          {
+            static_cast<BodyContact::Projection &>(p) =
+                BodyContact::project_on_polygon(x, polygon);
+            master[0]    = p.segment;
+            master[1]    = (p.segment + 1) % n_j;
+            p.weights[0] = 1 - p.xi;
+            p.weights[1] = p.xi;
+          }
+        if (p.gap <= -trusted && too_deep)
+          *too_deep = std::max(*too_deep, -p.gap);
+        const auto add = [&](const BodyContact::SplineProjection &p,
+                             const unsigned int                  *master,
+                             const unsigned int                   n_master) {
+          if ((!must && p.gap >= reach) || p.gap <= -trusted)
+            return;
+          Tensor<1, 2> v_rel = bodies[i].velocity[a];
+          for (unsigned int k = 0; k < n_master; ++k)
+            v_rel -= p.weights[k] * bodies[j].velocity[master[k]];
+          if (!must && p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
+            return;
+          ContactCandidate c;
+          c.contact.body    = i;
+          c.contact.node    = a;
+          c.contact.wall    = -1;
+          c.contact.other   = j;
+          c.contact.segment = p.segment;
+          c.contact.xi      = p.xi;
+          c.contact.normal  = p.normal;
+          c.mu              = settings.body_contact.friction;
+          c.n_terms         = 1 + n_master;
+          c.terms[0]        = {i, a, 1.0};
+          for (unsigned int k = 0; k < n_master; ++k)
+            c.terms[1 + k] = {j, master[k], -p.weights[k]};
+          c.gap0 = p.gap + h * (1 - settings.theta) * (p.normal * v_rel);
+          candidates.push_back(c);
+        };
+        add(p, master, n_master);
+        // at a reflex vertex of the polygon (a notch, typically pressed in by this very
+        // node) the node must stay outside both segments: with the nearer one alone it
+        // slid along that line into the other (0.1 d inside in one step at P/E = 0.5)
+        if (settings.body_contact.spline_surface)
+          continue;
+        const unsigned int vertex = p.xi < 0.5 ? p.segment : (p.segment + 1) % n_j;
+        if (!BodyContact::is_reflex_vertex(polygon, vertex))
+          continue;
+        const unsigned int other_segment =
+            p.xi < 0.5 ? (p.segment + n_j - 1) % n_j : vertex;
+        BodyContact::SplineProjection q;
+        static_cast<BodyContact::Projection &>(q) =
+            BodyContact::project_on_segment(x, polygon, other_segment);
+        const unsigned int other_master[2] = {other_segment, (other_segment + 1) % n_j};
+        q.weights[0]                       = 1 - q.xi;
+        q.weights[1]                       = q.xi;
+        add(q, other_master, 2);
+      }
+  }
+} // namespace softgrain

@@ -1,0 +1,39 @@
+#include <softgrain/io/output_parameters.h>
+
+namespace softgrain
+{
+  void
+  OutputParameters::declare(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.declare_entry("Output directory",
+                      "out",
+                      Patterns::DirectoryName(),
+                      "Folder for statistics.csv, summary.json, convergence.csv and "
+                      "VTU/PVD files; created if missing.");
+    prm.enter_subsection("Output");
+    prm.declare_entry("Write VTU",
+                      "false",
+                      Patterns::Bool(),
+                      "Write VTU files (ParaView) with the displacement and J - 1, and "
+                      "a PVD index: per converged load step (static scenes) or per "
+                      "level and body (contact scenes).");
+    prm.declare_entry("Progress interval",
+                      "100",
+                      Patterns::Integer(0, 100000000),
+                      "Steps between two progress lines inside a pressure level of "
+                      "the contact scenes (time split, forces, contacts); 0: only "
+                      "the line per level [-].");
+    prm.leave_subsection();
+  }
+
+  void
+  OutputParameters::parse(dealii::ParameterHandler &prm)
+  {
+    directory = prm.get("Output directory");
+    prm.enter_subsection("Output");
+    write_vtu         = prm.get_bool("Write VTU");
+    progress_interval = prm.get_integer("Progress interval");
+    prm.leave_subsection();
+  }
+} // namespace softgrain

@@ -1,0 +1,18 @@
+#include <softgrain/scene/contact_scene_parameters.h>
+
+namespace softgrain
+{
+  ContactSceneParameters::ContactSceneParameters(dealii::ParameterHandler &prm)
+  {
+    output.parse(prm);
+    material.parse(prm);
+    finite_element.parse(prm);
+    mesh.parse(prm);
+    time_integration.parse(prm);
+    time_steps.parse(prm);
+    contact_solver.parse(prm);
+    walls.parse(prm);
+    programme.parse(prm);
+    equilibrium.parse(prm);
+  }
+} // namespace softgrain
