@@ -17,7 +17,8 @@ function(softgrain_add_test_executable name)
 endfunction()
 
 softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc
-                              unit/test_contact_solver.cc unit/test_assembly_pieces.cc)
+                              unit/test_contact_solver.cc unit/test_assembly_pieces.cc
+                              unit/test_integrator_pieces.cc)
 gtest_discover_tests(unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
 softgrain_add_test_executable(verification_tests regression/test_verification.cc
@@ -33,7 +34,12 @@ add_test(NAME cli.bad_input
 add_test(NAME cli.print_parameters_and_include
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_parameters.sh $<TARGET_FILE:softgrain>
                  ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli.bad_input cli.print_parameters_and_include PROPERTIES LABELS "cli")
+# doc/parameters.md is what --print-parameters says (scripts/make_parameter_reference.py)
+add_test(NAME docs.parameter_reference_current
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
+                 --check $<TARGET_FILE:softgrain>)
+set_tests_properties(cli.bad_input cli.print_parameters_and_include
+                     docs.parameter_reference_current PROPERTIES LABELS "cli")
 
 # the NLGS on Siconos' fc2d problems against Siconos' enumeration / Lemke solves
 # (skipped when SOFTGRAIN_FC2D_DIR or python3-siconos is absent)

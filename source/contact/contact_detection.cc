@@ -36,7 +36,19 @@ namespace softgrain
       }
     // two nodes approaching each other at most at 2 x fastest, over twice the step
     const double reach = settings.alert_distance + 4 * h * fastest;
-    for (const auto &[i, j] : overlapping_pairs(boxes, reach))
+    auto         pairs = overlapping_pairs(boxes, reach);
+    // a forced pair is a candidate whatever its gap, also where the broad phase does
+    // not pair its bodies (after the broad phase's pairs: their order is unchanged)
+    for (const auto &[body, node, antagonist] : forced)
+      if (antagonist < 0)
+        {
+          const unsigned int                          other = -1 - antagonist;
+          const std::pair<unsigned int, unsigned int> pair(std::min(body, other),
+                                                           std::max(body, other));
+          if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end())
+            pairs.push_back(pair);
+        }
+    for (const auto &[i, j] : pairs)
       {
         add_body_candidates(
             bodies, i, j, h, reach, boxes[j], forced, too_deep, candidates);
