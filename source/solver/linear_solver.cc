@@ -18,9 +18,11 @@ namespace softgrain
     prm.declare_entry("Method",
                       "direct",
                       Patterns::Selection("direct|cg_amg|gmres_amg|umfpack"),
-                      "direct: Trilinos Amesos factorisation; cg_amg / gmres_amg: Krylov "
-                      "with ML algebraic multigrid (large single-body meshes); umfpack: "
-                      "deal.II's UMFPACK (reference).");
+                      "The static (verification) scenes' linear solver; the contact "
+                      "scenes factorise each body with Eigen's sparse LDL^T. direct: "
+                      "Trilinos Amesos factorisation; cg_amg / gmres_amg: Krylov with ML "
+                      "algebraic multigrid (large single-body meshes); umfpack: deal.II's "
+                      "UMFPACK (reference).");
     prm.declare_entry("Direct package",
                       "Amesos_Klu",
                       Patterns::Selection("Amesos_Klu|Amesos_Lapack|Amesos_Mumps"),
