@@ -34,7 +34,7 @@ find_library(CHOLMOD_LIBRARY cholmod)
 if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY)
   message(FATAL_ERROR "softgrain needs CHOLMOD (Debian: libsuitesparse-dev)")
 endif()
-set_source_files_properties(${CMAKE_SOURCE_DIR}/source/contact/active_set_solver.cc
+set_source_files_properties(${CMAKE_SOURCE_DIR}/source/contact/active_set_factorisation.cc
   PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY})
 deal_ii_setup_target(softgrain_core)

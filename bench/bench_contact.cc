@@ -13,6 +13,7 @@
 //     k = 1..4: seconds per Moreau-Jean step, per contact solve, and for the whole run.
 // Usage: bench_contact [fc2d folder=SOFTGRAIN_FC2D_DIR] [refinement=3] [levels=10]
 #include <softgrain/base/blas_threads.h>
+#include <softgrain/contact/active_set_factorisation.h>
 #include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/friction_contact_problem.h>
 #include <softgrain/contact/nlgs_solver.h>
@@ -210,7 +211,7 @@ main(int argc, char **argv)
           simplicial = std::min(simplicial, timer.wall_time());
           timer.restart();
           Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
-          ActiveSetSolver::set_supernodal_options(llt.cholmod());
+          ActiveSetFactorisation::set_supernodal_options(llt.cholmod());
           llt.compute(S);
           supernodal = std::min(supernodal, timer.wall_time());
         }

@@ -203,10 +203,11 @@ namespace softgrain
     const bool three_field = fe_parameters.formulation == Formulation::three_field;
     const bool need_matrix =
         matrix != nullptr || (rhs != nullptr && constraints.has_inhomogeneities());
-
     Assert(reference_cells.JxW.size() ==
                std::size_t(tria.n_active_cells()) * quadrature.size(),
            ExcMessage("assemble() before setup()"));
+    CellAssembly<dim>  c(fe, law, three_field, n_pressure_functions, quadrature.size());
+    const unsigned int n_u = c.n_u, n_p = c.n_p, n_q = c.n_q;
     // only loads need the mapped quadrature points and the shape values: these objects
     // are built only for them (their construction cost as much as a small body's
     // assembly)
@@ -221,30 +222,15 @@ namespace softgrain
                                face_quadrature,
                                update_values | update_JxW_values |
                                    update_quadrature_points);
-
-    const unsigned int n_u = fe.n_dofs_per_cell();
-    const unsigned int n_p = n_pressure_functions;
-    const unsigned int n_q = quadrature.size();
-
-    FullMatrix<double> cell_matrix(n_u, n_u), G(n_u, n_p), H(n_p, n_p), GB(n_u, n_p);
-    Vector<double> cell_internal(n_u), cell_scale(n_u), cell_rhs(n_u), b_J(n_p), b_p(n_p),
-        r_J(n_p), r_p(n_p), Hr(n_p), condensed_force(n_u);
+    Vector<double>                       force_values(dim);
     std::vector<types::global_dof_index> local_dofs(n_u);
-    std::vector<Tensor<2, dim>>          grad_u(n_q);
-    std::vector<double>                  J(n_q), J_minus_1(n_q), J_tilde(n_q), p(n_q);
-    std::vector<Tensor<2, dim>>          F(n_q);
-    std::vector<unsigned int>            component(n_u);
-    for (unsigned int i = 0; i < n_u; ++i)
-      component[i] = fe.system_to_component_index(i).first;
-    std::vector<std::array<Tensor<1, dim>, dim>> A_grad(n_u);
-    Vector<double>                               force_values(dim);
-
-    const FEValuesExtractors::Vector displacement_field(0);
+    if (three_field &&
+        condensation_cache.size() != tria.n_active_cells() * c.cache_size())
+      condensation_cache.resize(tria.n_active_cells() * c.cache_size());
 
     AssemblyStatus status;
     status.min_J = std::numeric_limits<double>::max();
     status.max_J = -std::numeric_limits<double>::max();
-
     if (matrix)
       *matrix = 0;
     if (rhs)
@@ -254,214 +240,32 @@ namespace softgrain
 
     for (const auto &cell : dofs.active_cell_iterators())
       {
-        const std::size_t     cell_index = cell->active_cell_index();
-        const double         *JxW_q      = reference_cells.JxW.data() + cell_index * n_q;
-        const Tensor<1, dim> *shape_grads =
-            reference_cells.shape_grads.data() + cell_index * n_u * n_q;
-        const types::global_dof_index *cell_dofs =
-            reference_cells.dof_indices.data() + cell_index * n_u;
-        // grad u at the quadrature points, summed as FEValues does (shape function
-        // outside, zero values skipped): the same bits as get_function_gradients()
-        for (unsigned int q = 0; q < n_q; ++q)
-          grad_u[q] = 0;
-        for (unsigned int i = 0; i < n_u; ++i)
+        const std::size_t cell_index = cell->active_cell_index();
+        c.reinit(reference_cells.JxW.data() + cell_index * n_q,
+                 reference_cells.shape_grads.data() + cell_index * n_u * n_q,
+                 reference_cells.dof_indices.data() + cell_index * n_u,
+                 reference_cells.pressure_basis.data() + cell_index * n_p * n_q);
+        if (!c.deformation(state, status))
+          return status;
+        if (three_field &&
+            !c.volumetric_fields(cell_state.begin() + cell_index * 2 * n_p, status))
+          return status;
+        c.stresses(need_matrix, status);
+        if (load.body_force != nullptr)
           {
-            const double value = state(cell_dofs[i]);
-            if (value == 0.0)
-              continue;
-            const Tensor<1, dim> *grad_i = shape_grads + i * n_q;
+            load_values->reinit(cell);
             for (unsigned int q = 0; q < n_q; ++q)
-              grad_u[q][component[i]] += value * grad_i[q];
-          }
-        if (load_values)
-          load_values->reinit(cell);
-        const double *N_p_values =
-            reference_cells.pressure_basis.data() + cell_index * n_p * n_q;
-        const auto N_p = [&](const unsigned int a, const unsigned int q) {
-          return N_p_values[a * n_q + q];
-        };
-        for (unsigned int q = 0; q < n_q; ++q)
-          {
-            F[q] = grad_u[q];
-            for (unsigned int d = 0; d < dim; ++d)
-              F[q][d][d] += 1.0;
-            J[q]         = determinant(F[q]);
-            status.min_J = std::min(status.min_J, J[q]);
-            status.max_J = std::max(status.max_J, J[q]);
-            if (!(J[q] > 0.0))
-              {
-                status.admissible   = false;
-                status.inadmissible = "det F <= 0";
-                return status;
-              }
-          }
-
-        if (three_field)
-          {
-            // cell-wise L2 projections: J~ - 1 = Pi(det F - 1), p = Pi(U'(J~)), in the
-            // cell's orthonormal basis N_p of P_{k-1} (build_reference_cells())
-            const unsigned int offset = cell->active_cell_index() * 2 * n_p;
-            b_J                       = 0;
-            for (unsigned int q = 0; q < n_q; ++q)
-              {
-                // det(I + grad u) - 1 without the cancellation of det F - 1
-                const Tensor<2, dim> &Du = grad_u[q];
-                J_minus_1[q] =
-                    Du[0][0] + Du[1][1] + Du[0][0] * Du[1][1] - Du[0][1] * Du[1][0];
-                for (unsigned int a = 0; a < n_p; ++a)
-                  b_J(a) += J_minus_1[q] * N_p(a, q) * JxW_q[q];
-              }
-            b_p = 0;
-            H   = 0;
-            for (unsigned int q = 0; q < n_q; ++q)
-              {
-                double J_tilde_minus_1 = 0;
-                p[q]                   = 0;
-                for (unsigned int a = 0; a < n_p; ++a)
-                  {
-                    J_tilde_minus_1 += cell_state(offset + a) * N_p(a, q);
-                    p[q] += cell_state(offset + n_p + a) * N_p(a, q);
-                  }
-                J_tilde[q] = 1.0 + J_tilde_minus_1;
-                if (!(J_tilde[q] > 0.0))
-                  {
-                    status.admissible   = false;
-                    status.inadmissible = "J~ <= 0";
-                    return status;
-                  }
-                const double dU  = law.pressure(J_tilde[q]);
-                const double d2U = law.pressure_derivative(J_tilde[q]);
-                for (unsigned int a = 0; a < n_p; ++a)
-                  {
-                    const double Na = N_p(a, q) * JxW_q[q];
-                    b_p(a) += dU * Na;
-                    for (unsigned int b = 0; b < n_p; ++b)
-                      H(a, b) += d2U * Na * N_p(b, q);
-                  }
-              }
-            // cell residuals r_J = int N (J - J~), r_p = int N (U'(J~) - p)
-            for (unsigned int a = 0; a < n_p; ++a)
-              {
-                r_J(a) = b_J(a) - cell_state(offset + a);
-                r_p(a) = b_p(a) - cell_state(offset + n_p + a);
-                status.cell_residual_sqr +=
-                    law.shear_modulus() * law.shear_modulus() * r_J(a) * r_J(a) +
-                    r_p(a) * r_p(a);
-              }
-            G = 0;
-          }
-
-        cell_matrix   = 0;
-        cell_internal = 0;
-        cell_scale    = 0;
-        cell_rhs      = 0;
-        for (unsigned int q = 0; q < n_q; ++q)
-          {
-            Tensor<2, dim> P;
-            Tensor<4, dim> A;
-            if (!need_matrix) // the same P without A
-              {
-                if (three_field)
-                  {
-                    P = law.isochoric_stress(F[q]);
-                    NeoHookeanPlaneStrain::add_pressure_stress(F[q], p[q], P);
-                  }
-                else
-                  P = law.stress(F[q]);
-              }
-            else if (three_field)
-              {
-                law.isochoric_stress_and_tangent(F[q], P, A);
-                NeoHookeanPlaneStrain::add_pressure_stress_and_tangent(F[q], p[q], P, A);
-              }
-            else
-              law.stress_and_tangent(F[q], P, A);
-
-            const double JxW = JxW_q[q];
-            status.energy += (three_field ? law.isochoric_energy(F[q]) +
-                                                law.volumetric_energy(J_tilde[q]) +
-                                                p[q] * (J_minus_1[q] + 1.0 - J_tilde[q])
-                                          : law.energy(F[q])) *
-                             JxW;
-            Tensor<2, dim> JF_iT;
-            if (three_field)
-              JF_iT = J[q] * transpose(invert(F[q]));
-
-            const double P_size = P.norm() + law.bulk_modulus();
-            for (unsigned int i = 0; i < n_u; ++i)
-              {
-                const unsigned int    ci     = component[i];
-                const Tensor<1, dim> &grad_i = shape_grads[i * n_q + q];
-                cell_internal(i) += (P[ci] * grad_i) * JxW;
-                cell_scale(i) += P_size * grad_i.norm() * JxW;
-                if (need_matrix)
-                  {
-                    for (unsigned int c = 0; c < dim; ++c)
-                      for (unsigned int L = 0; L < dim; ++L)
-                        {
-                          double s = 0;
-                          for (unsigned int Jd = 0; Jd < dim; ++Jd)
-                            s += A[ci][Jd][c][L] * grad_i[Jd];
-                          A_grad[i][c][L] = s * JxW;
-                        }
-                  }
-                if (three_field)
-                  {
-                    const double g = (JF_iT[ci] * grad_i) * JxW;
-                    for (unsigned int a = 0; a < n_p; ++a)
-                      G(i, a) += g * N_p(a, q);
-                  }
-              }
-            if (need_matrix)
-              for (unsigned int i = 0; i < n_u; ++i)
-                for (unsigned int j = 0; j <= i; ++j)
-                  cell_matrix(i, j) += A_grad[i][component[j]] * shape_grads[j * n_q + q];
-
-            if (load.body_force != nullptr)
               {
                 load.body_force->vector_value(load_values->quadrature_point(q),
                                               force_values);
                 for (unsigned int i = 0; i < n_u; ++i)
-                  cell_rhs(i) += load_factor * force_values(component[i]) *
-                                 load_values->shape_value(i, q) * JxW;
-              }
-          }
-        if (need_matrix)
-          {
-            for (unsigned int i = 0; i < n_u; ++i)
-              for (unsigned int j = i + 1; j < n_u; ++j)
-                cell_matrix(i, j) = cell_matrix(j, i);
-            if (three_field)
-              {
-                // K += G H G^T (the pressure basis is orthonormal: M = I)
-                G.mmult(GB, H);
-                GB.mTmult(cell_matrix, G, true);
+                  c.cell_rhs(i) += load_factor * force_values(c.component[i]) *
+                                   load_values->shape_value(i, q) * c.JxW[q];
               }
           }
         if (three_field)
-          {
-            // condensed residual: f_ext - f_int - G (H r_J + r_p)
-            H.vmult(Hr, r_J);
-            Hr += r_p;
-            G.vmult(condensed_force, Hr);
-            cell_rhs -= condensed_force;
-            // keep G, H, r_J, r_p for cell_field_increment()
-            const std::size_t block = n_u * n_p + n_p * n_p + 2 * n_p;
-            if (condensation_cache.size() != tria.n_active_cells() * block)
-              condensation_cache.resize(tria.n_active_cells() * block);
-            double *c = condensation_cache.data() + cell->active_cell_index() * block;
-            for (unsigned int i = 0; i < n_u; ++i)
-              for (unsigned int a = 0; a < n_p; ++a)
-                *c++ = G(i, a);
-            for (unsigned int a = 0; a < n_p; ++a)
-              for (unsigned int b = 0; b < n_p; ++b)
-                *c++ = H(a, b);
-            for (unsigned int a = 0; a < n_p; ++a)
-              *c++ = r_J(a);
-            for (unsigned int a = 0; a < n_p; ++a)
-              *c++ = r_p(a);
-          }
-
+          c.condense(need_matrix,
+                     condensation_cache.data() + cell_index * c.cache_size());
         if (!load.tractions.empty())
           for (const unsigned int f : cell->face_indices())
             if (cell->face(f)->at_boundary())
@@ -469,33 +273,33 @@ namespace softgrain
                 const auto it = load.tractions.find(cell->face(f)->boundary_id());
                 if (it == load.tractions.end())
                   continue;
-                FEFaceValues<dim> &fe_face_values = *load_face_values;
-                fe_face_values.reinit(cell, f);
+                load_face_values->reinit(cell, f);
                 for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                   {
-                    it->second->vector_value(fe_face_values.quadrature_point(q),
+                    it->second->vector_value(load_face_values->quadrature_point(q),
                                              force_values);
                     for (unsigned int i = 0; i < n_u; ++i)
-                      cell_rhs(i) += load_factor * force_values(component[i]) *
-                                     fe_face_values.shape_value(i, q) *
-                                     fe_face_values.JxW(q);
+                      c.cell_rhs(i) += load_factor * force_values(c.component[i]) *
+                                       load_face_values->shape_value(i, q) *
+                                       load_face_values->JxW(q);
                   }
               }
 
-        std::copy(cell_dofs, cell_dofs + n_u, local_dofs.begin());
+        std::copy(c.dof_indices, c.dof_indices + n_u, local_dofs.begin());
         for (unsigned int i = 0; i < n_u; ++i)
-          status.energy -= cell_rhs(i) * state(local_dofs[i]); // dead-load work
-        cell_rhs -= cell_internal;
-        status.force_scale += cell_scale.norm_sqr();
+          status.energy -= c.cell_rhs(i) * state(local_dofs[i]); // dead-load work
+        c.cell_rhs -= c.cell_internal;
+        status.force_scale += c.cell_scale.norm_sqr();
         if (internal_force)
-          internal_force->add(local_dofs, cell_internal);
+          internal_force->add(local_dofs, c.cell_internal);
         if (matrix && rhs)
           constraints.distribute_local_to_global(
-              cell_matrix, cell_rhs, local_dofs, *matrix, *rhs);
+              c.cell_matrix, c.cell_rhs, local_dofs, *matrix, *rhs);
         else if (matrix)
-          constraints.distribute_local_to_global(cell_matrix, local_dofs, *matrix);
+          constraints.distribute_local_to_global(c.cell_matrix, local_dofs, *matrix);
         else if (rhs)
-          constraints.distribute_local_to_global(cell_rhs, local_dofs, *rhs, cell_matrix);
+          constraints.distribute_local_to_global(
+              c.cell_rhs, local_dofs, *rhs, c.cell_matrix);
       }
     if (matrix)
       matrix->compress(VectorOperation::add);

@@ -1,7 +1,7 @@
 #include <softgrain/base/blas_threads.h>
+#include <softgrain/contact/active_set_factorisation.h>
 #include <softgrain/contact/active_set_solver.h>
 
-#include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 
@@ -14,402 +14,232 @@ namespace softgrain
 {
   namespace
   {
-    /// the size of N_AA from which CHOLMOD's supernodal factorisation is used
-    constexpr long supernodal_minimum = 1500;
+    using RowMajorMatrix = ActiveSetFactorisation::RowMajorMatrix;
 
-    using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-    using Walls          = std::vector<FrictionContactProblem::RankOneTerm>;
-
-    /// The solutions x of N_AA x_A = -q_A (zero off A) for the sets A of one solve,
-    /// N = S + U C U^T (S sparse, the walls' rank-one terms U C U^T kept as factors).
-    ///
-    /// Successive sets differ in a few contacts, while a factorisation of a set of
-    /// ~4000 contacts costs ~0.05 s (at N_p = 256, P/E ~0.3, a solve took 12-14 of
-    /// them). So S_BB of one base set B is factorised, and a set A = B - D + E is
-    /// solved by a capacitance (Schur complement) system on the changes: E's columns
-    /// bordered onto S_BB, D's impulses pinned to zero by multipliers, the walls'
-    /// terms as in Woodbury's formula. Its size is |E| + |D| + walls; each contact
-    /// costs one solve with the factor, once per base. A set too far from the base
-    /// becomes the new base.
-    class SetSolutions
+    /// A frictionless problem in its normal unknowns: N = S + sum_w c_w e_w e_w^T, S
+    /// the normal-normal entries of W (body blocks, sparse), e_w the indicator of the
+    /// contacts on wall w. The wall terms are kept as rank-one factors (Woodbury) rather
+    /// than written out: a wall with m contacts would add m^2 entries (1.3 GB at N_p =
+    /// 256 from the deposit).
+    class NormalProblem
     {
     public:
-      SetSolutions(const RowMajorMatrix &S, const Walls &walls, const Eigen::VectorXd &q)
-          : S(S)
-          , q(q)
-          , nc(q.size())
-          , base_index(nc, -1)
-          , column_of(nc, -1)
-          , change_index(nc, -1)
+      explicit NormalProblem(const FrictionContactProblem &problem)
+          : problem(problem)
+          , nc(problem.n_contacts)
+          , S(normal_block(problem))
+          , diagonal(S.diagonal())
+          , q(nc)
+          , sets(S, problem.rank_one, q)
       {
-        for (const auto &term : walls)
-          if (term.coefficient > 0)
-            this->walls.push_back(&term);
-      }
-
-      /// false where N_AA is not numerically positive definite
-      bool
-      solve(const std::vector<char> &active, Eigen::VectorXd &x)
-      {
-        x.setZero(nc);
-        std::vector<int> members;
+        for (const auto &term : problem.rank_one)
+          for (const unsigned int i : term.contacts)
+            diagonal(i) += term.coefficient;
         for (unsigned int i = 0; i < nc; ++i)
-          if (active[i])
-            members.push_back(i);
-        if (members.empty())
-          return true;
-        if (has_base && changes_from_base(active) <= change_limit() &&
-            solve_on_base(active, x, true))
-          return true;
-        if (factorise(members) && solve_on_base(active, x, false))
-          return true;
-        return solve_directly(members, x);
+          q(i) = problem.q(2 * i);
       }
 
-      /// N x (S x and the walls' terms)
+      /// u_n = N x + q
       Eigen::VectorXd
-      apply_N(const Eigen::VectorXd &x) const
+      velocity(const Eigen::VectorXd &x) const
       {
-        Eigen::VectorXd y = S * x;
-        for (const auto *term : walls)
-          {
-            double sum = 0;
-            for (const unsigned int i : term->contacts)
-              sum += x(i);
-            for (const unsigned int i : term->contacts)
-              y(i) += term->coefficient * sum;
-          }
-        return y;
+        return sets.apply_N(x) + q;
+      }
+      /// the natural-map error of the impulses max(x, 0)
+      double
+      error_of(const Eigen::VectorXd &x) const
+      {
+        Eigen::VectorXd full_r = Eigen::VectorXd::Zero(2 * nc);
+        for (unsigned int i = 0; i < nc; ++i)
+          full_r(2 * i) = std::max(x(i), 0.0);
+        return natural_map_error(problem, full_r, problem.velocity(full_r));
       }
 
-      unsigned int factorisations = 0; ///< of S_BB (or N_AA where S_AA is singular)
+      const FrictionContactProblem &problem;
+      const unsigned int            nc;
+      const RowMajorMatrix          S;
+      Eigen::VectorXd               diagonal, q;
+      /// r_A solving N_AA r_A = -q_A on the contacts of a set (others zero)
+      ActiveSetFactorisation sets;
 
     private:
-      const RowMajorMatrix                                    &S;
-      std::vector<const FrictionContactProblem::RankOneTerm *> walls;
-      const Eigen::VectorXd                                   &q;
-      const unsigned int                                       nc;
-
-      // the base B: its members, their positions, the factor of S_BB
-      bool             has_base = false;
-      std::vector<int> base_members;
-      std::vector<int> base_index;
-      std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>> llt;
-      std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>       ldlt;
-      Eigen::VectorXd y0;      // S_BB^-1 (-q_B)
-      Eigen::MatrixXd Z_walls; // S_BB^-1 U_B
-      // S_BB^-1 v_j for the contacts j met since the base (v_j: column j of S on B for
-      // a contact outside B, the unit vector of j for one in B)
-      std::vector<int> column_of;
-      Eigen::MatrixXd  Z;
-      long             n_columns = 0;
-      // this set's changes E (outside B) and D (in B, not active), in that order
-      std::vector<int> changes;
-      std::vector<int> change_index;
-      long             n_entering = 0;
-
-      long
-      change_limit() const
+      /// S, built in place from W's sorted rows (without triplets to sort)
+      static RowMajorMatrix
+      normal_block(const FrictionContactProblem &problem)
       {
-        // a new column costs a forward and backward solve, the capacitance system
-        // its size cubed: beyond this, a new factorisation is cheaper
-        return std::max<long>(16, long(base_members.size()) / 32);
-      }
-
-      long
-      changes_from_base(const std::vector<char> &active)
-      {
-        for (const int j : changes)
-          change_index[j] = -1;
-        changes.clear();
+        const unsigned int  nc = problem.n_contacts;
+        std::vector<int>    S_outer(nc + 1, 0), S_inner;
+        std::vector<double> S_values;
+        S_inner.reserve(problem.W.nonZeros() / 3);
+        S_values.reserve(problem.W.nonZeros() / 3);
         for (unsigned int i = 0; i < nc; ++i)
-          if (active[i] && base_index[i] < 0)
-            changes.push_back(i);
-        n_entering = changes.size();
-        for (const int i : base_members)
-          if (!active[i])
-            changes.push_back(i);
-        for (std::size_t a = 0; a < changes.size(); ++a)
-          change_index[changes[a]] = a;
-        return changes.size();
-      }
-
-      template <typename Matrix>
-      Matrix
-      solve_with_factor(const Matrix &b) const
-      {
-        if (llt)
-          return llt->solve(b);
-        return ldlt->solve(b);
-      }
-
-      // S_BB's lower triangle, column by column: S is symmetric, so its row i (sorted)
-      // is column i, and the renumbering keeps the order
-      static void
-      lower_triangle(const RowMajorMatrix   &S,
-                     const std::vector<int> &members,
-                     const std::vector<int> &index,
-                     std::vector<int>       &outer,
-                     std::vector<int>       &inner,
-                     std::vector<double>    &values)
-      {
-        const long m = members.size();
-        outer.assign(m + 1, 0);
-        inner.clear();
-        values.clear();
-        for (long a = 0; a < m; ++a)
           {
-            for (RowMajorMatrix::InnerIterator it(S, members[a]); it; ++it)
-              if (index[it.col()] >= a)
+            for (RowMajorMatrix::InnerIterator it(problem.W, 2 * i); it; ++it)
+              if (it.col() % 2 == 0)
                 {
-                  inner.push_back(index[it.col()]);
-                  values.push_back(it.value());
+                  S_inner.push_back(it.col() / 2);
+                  S_values.push_back(it.value());
                 }
-            outer[a + 1] = inner.size();
+            S_outer[i + 1] = S_inner.size();
           }
-      }
-
-      bool
-      factorise(const std::vector<int> &members)
-      {
-        has_base = false;
-        for (const int i : base_members)
-          base_index[i] = -1;
-        std::fill(column_of.begin(), column_of.end(), -1);
-        n_columns = 0;
-        for (const int j : changes)
-          change_index[j] = -1;
-        changes.clear();
-        n_entering   = 0;
-        base_members = members;
-        for (std::size_t a = 0; a < members.size(); ++a)
-          base_index[members[a]] = a;
-        const long          m = members.size();
-        std::vector<int>    outer, inner;
-        std::vector<double> values;
-        lower_triangle(S, members, base_index, outer, inner, values);
-        const Eigen::Map<const Eigen::SparseMatrix<double>> SBB(
-            m, m, inner.size(), outer.data(), inner.data(), values.data());
-        ++factorisations;
-        llt.reset();
-        ldlt.reset();
-        if (m >= supernodal_minimum)
-          {
-            // CHOLMOD's supernodal LL^T: a body's contacts couple densely (its
-            // compliance block), so S_BB is made of dense cliques, which the supernodes
-            // factorise with BLAS 3 (bench_contact's 5640 contacts: 1.7x faster than
-            // Eigen's simplicial LDL^T); a non-positive pivot goes to the
-            // dependent-rows branch
-            llt = std::make_unique<
-                Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>>();
-            ActiveSetSolver::set_supernodal_options(llt->cholmod());
-            llt->compute(SBB);
-            if (llt->info() != Eigen::Success)
-              {
-                llt.reset();
-                return false;
-              }
-          }
-        else
-          {
-            // small sets: the simplicial LDL^T, whose set-up costs less (CHOLMOD's
-            // analysis made the ~700 contacts of level 1 at N_p = 256 1.5x slower)
-            ldlt =
-                std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(SBB);
-            if (ldlt->info() != Eigen::Success || (ldlt->vectorD().array() <= 0).any())
-              {
-                ldlt.reset();
-                return false;
-              }
-          }
-        Eigen::VectorXd b(m);
-        for (long a = 0; a < m; ++a)
-          b(a) = -q(members[a]);
-        y0                = solve_with_factor(b);
-        Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
-        for (std::size_t w = 0; w < walls.size(); ++w)
-          for (const unsigned int i : walls[w]->contacts)
-            if (base_index[i] >= 0)
-              U(base_index[i], w) += 1;
-        Z_walls  = walls.empty() ? Eigen::MatrixXd(m, 0) : solve_with_factor(U);
-        Z        = Eigen::MatrixXd(m, std::min<long>(2 * change_limit(), nc));
-        has_base = true;
-        return true;
-      }
-
-      // x on the set of the last changes_from_base() (or the base itself); false
-      // where the capacitance system is singular, or, with @p check, where its answer
-      // misses N_AA x_A = -q_A by more than round-off
-      bool
-      solve_on_base(const std::vector<char> &active, Eigen::VectorXd &x, const bool check)
-      {
-        const long m         = base_members.size();
-        const long n_walls   = walls.size();
-        const long n_changes = changes.size();
-        // S_BB^-1 v_j for the changes not met since the base, in one block solve
-        std::vector<int> missing;
-        for (const int j : changes)
-          if (column_of[j] < 0)
-            missing.push_back(j);
-        if (!missing.empty())
-          {
-            Eigen::MatrixXd V = Eigen::MatrixXd::Zero(m, missing.size());
-            for (std::size_t c = 0; c < missing.size(); ++c)
-              {
-                const int j = missing[c];
-                if (base_index[j] >= 0)
-                  V(base_index[j], c) = 1;
-                else
-                  for (RowMajorMatrix::InnerIterator it(S, j); it; ++it)
-                    if (base_index[it.col()] >= 0)
-                      V(base_index[it.col()], c) = it.value();
-              }
-            const Eigen::MatrixXd solved = solve_with_factor(V);
-            if (n_columns + long(missing.size()) > Z.cols())
-              Z.conservativeResize(
-                  m, std::max<long>(2 * Z.cols(), n_columns + missing.size()));
-            for (std::size_t c = 0; c < missing.size(); ++c)
-              {
-                Z.col(n_columns)      = solved.col(c);
-                column_of[missing[c]] = n_columns++;
-              }
-          }
-        // the capacitance system on (x_E, wall impulses, multipliers of D):
-        // [M - V^T S_BB^-1 V] z = [-q_E; 0; 0] - V^T y0, with M holding S_EE, the
-        // walls' incidence on E and -1/c_w
-        const long k         = n_changes + n_walls;
-        const auto column_at = [&](const long a) -> Eigen::Ref<const Eigen::VectorXd> {
-          if (a >= n_entering && a < n_entering + n_walls)
-            return Z_walls.col(a - n_entering);
-          const int j = changes[a < n_entering ? a : a - n_walls];
-          return Z.col(column_of[j]);
-        };
-        Eigen::MatrixXd capacitance = Eigen::MatrixXd::Zero(k, k);
-        Eigen::VectorXd rhs         = Eigen::VectorXd::Zero(k);
-        for (long a = 0; a < n_entering; ++a)
-          {
-            rhs(a) = -q(changes[a]);
-            for (RowMajorMatrix::InnerIterator it(S, changes[a]); it; ++it)
-              if (change_index[it.col()] >= 0 && change_index[it.col()] < n_entering)
-                capacitance(a, change_index[it.col()]) = it.value();
-          }
-        for (long w = 0; w < n_walls; ++w)
-          {
-            capacitance(n_entering + w, n_entering + w) = -1.0 / walls[w]->coefficient;
-            for (const unsigned int i : walls[w]->contacts)
-              if (change_index[i] >= 0 && change_index[i] < n_entering)
-                {
-                  capacitance(change_index[i], n_entering + w) += 1;
-                  capacitance(n_entering + w, change_index[i]) += 1;
-                }
-          }
-        for (long b = 0; b < k; ++b)
-          {
-            const auto zb = column_at(b);
-            for (long a = 0; a < k; ++a)
-              capacitance(a, b) -= border_dot_ordered(a, zb);
-          }
-        for (long a = 0; a < k; ++a)
-          rhs(a) -= border_dot_ordered(a, y0);
-        const Eigen::PartialPivLU<Eigen::MatrixXd> lu(capacitance);
-        const Eigen::VectorXd                      z = lu.solve(rhs);
-        if (!z.allFinite())
-          return false;
-        Eigen::VectorXd xB = y0;
-        for (long a = 0; a < k; ++a)
-          xB -= z(a) * column_at(a);
-        for (long a = 0; a < m; ++a)
-          x(base_members[a]) = active[base_members[a]] ? xB(a) : 0.0;
-        for (long a = 0; a < n_entering; ++a)
-          x(changes[a]) = z(a);
-        if (!check)
-          return true;
-        // the capacitance system can be ill-conditioned where the factor is not: the
-        // residual on A decides, and a new base is the remedy
-        double                residual = 0, size = 0;
-        const Eigen::VectorXd Nx = apply_N(x);
-        for (unsigned int i = 0; i < nc; ++i)
-          if (active[i])
-            {
-              residual = std::max(residual, std::abs(Nx(i) + q(i)));
-              size     = std::max(size, std::abs(q(i)));
-            }
-        return residual <= 1e-9 * size;
-      }
-
-      // the border column a in the order entering, walls, leaving
-      double
-      border_dot_ordered(const long a, const Eigen::Ref<const Eigen::VectorXd> &y) const
-      {
-        const long n_walls = walls.size();
-        if (a < n_entering)
-          {
-            double sum = 0;
-            for (RowMajorMatrix::InnerIterator it(S, changes[a]); it; ++it)
-              if (base_index[it.col()] >= 0)
-                sum += it.value() * y(base_index[it.col()]);
-            return sum;
-          }
-        if (a < n_entering + n_walls)
-          {
-            double sum = 0;
-            for (const unsigned int i : walls[a - n_entering]->contacts)
-              if (base_index[i] >= 0)
-                sum += y(base_index[i]);
-            return sum;
-          }
-        return y(base_index[changes[a - n_walls]]);
-      }
-
-      // S_AA singular (dependent constraints that only the walls' terms tie): N_AA
-      // written out, as the definition
-      bool
-      solve_directly(const std::vector<int> &members, Eigen::VectorXd &x)
-      {
-        const long       m = members.size();
-        std::vector<int> index(nc, -1);
-        for (long a = 0; a < m; ++a)
-          index[members[a]] = a;
-        std::vector<int>    outer, inner;
-        std::vector<double> values;
-        lower_triangle(S, members, index, outer, inner, values);
-        const Eigen::Map<const Eigen::SparseMatrix<double>> SAA(
-            m, m, inner.size(), outer.data(), inner.data(), values.data());
-        Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
-        Eigen::VectorXd c(walls.size());
-        for (std::size_t w = 0; w < walls.size(); ++w)
-          {
-            c(w) = walls[w]->coefficient;
-            for (const unsigned int i : walls[w]->contacts)
-              if (index[i] >= 0)
-                U(index[i], w) += 1;
-          }
-        const Eigen::MatrixXd       dense = U * c.asDiagonal() * U.transpose();
-        Eigen::SparseMatrix<double> UCU   = dense.sparseView();
-        // (SAA holds the lower triangle only, which is all that LDL^T reads)
-        const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
-        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
-        ++factorisations;
-        if (full.info() != Eigen::Success || (full.vectorD().array() <= 0).any())
-          return false;
-        Eigen::VectorXd rhs(m);
-        for (long a = 0; a < m; ++a)
-          rhs(a) = -q(members[a]);
-        const Eigen::VectorXd rA = full.solve(rhs);
-        for (long a = 0; a < m; ++a)
-          x(members[a]) = rA(a);
-        return true;
+        return Eigen::Map<const RowMajorMatrix>(
+            nc, nc, S_inner.size(), S_outer.data(), S_inner.data(), S_values.data());
       }
     };
-  } // namespace
 
-  void
-  ActiveSetSolver::set_supernodal_options(cholmod_common_struct &common)
-  {
-    common.print              = 0;
-    common.nmethods           = 1;
-    common.method[0].ordering = CHOLMOD_AMD;
-  }
+    /// How the primal-dual stage ended: settled (the set did not change, or the iterate
+    /// met the tolerance), the error of its last iterate (-1: not known), and its best
+    /// iterate.
+    struct PrimalDualOutcome
+    {
+      bool            settled = false;
+      double          error   = -1;
+      Eigen::VectorXd best;
+      double          best_error = 0;
+    };
+
+    /// 1. the primal-dual active set method from @p rn (on return its last iterate):
+    /// fast (a few iterations from a warm start), but without a guarantee where N is
+    /// not an M-matrix: the set can cycle
+    PrimalDualOutcome
+    primal_dual(NormalProblem           &N,
+                Eigen::VectorXd         &rn,
+                const double             tolerance,
+                const unsigned int       max_iterations,
+                ActiveSetSolver::Result &result)
+    {
+      const unsigned int nc = N.nc;
+      Eigen::VectorXd    un = N.velocity(rn);
+      std::vector<char>  active(nc), previous;
+      for (unsigned int i = 0; i < nc; ++i)
+        active[i] = N.diagonal(i) > 0 && rn(i) - un(i) / N.diagonal(i) > 0;
+      PrimalDualOutcome outcome;
+      outcome.best       = rn.cwiseMax(0.0);
+      outcome.best_error = N.error_of(outcome.best);
+      // the sets tried: one that comes back is a cycle, which the iteration would only
+      // repeat up to max_iterations (at N_p = 64, P/E ~0.01: sets of period 3 from the
+      // 7th iteration on, 30 factorisations before the primal method took 4)
+      std::vector<std::vector<char>> tried{active};
+      for (unsigned int k = 1; k <= max_iterations; ++k)
+        {
+          result.iterations = k;
+          if (!N.sets.solve(active, rn))
+            {
+              outcome.error = -1;
+              break;
+            }
+          un = N.velocity(rn);
+          // an iterate within the tolerance ends it even where the next set would
+          // differ: at a degenerate contact (r_n = u_n = 0 in the solution) round-off in
+          // r_n and u_n flips the contact in and out of the set for ever
+          const double error = N.error_of(rn);
+          outcome.error      = error;
+          if (error <= tolerance)
+            {
+              outcome.settled = true;
+              break;
+            }
+          previous = active;
+          for (unsigned int i = 0; i < nc; ++i)
+            active[i] = rn(i) - un(i) / N.diagonal(i) > 0;
+          if (active == previous)
+            {
+              outcome.settled = true;
+              break;
+            }
+          if (error < outcome.best_error)
+            {
+              outcome.best_error = error;
+              outcome.best       = rn.cwiseMax(0.0);
+            }
+          if (std::find(tried.begin(), tried.end(), active) != tried.end())
+            break;
+          tried.push_back(active);
+        }
+      return outcome;
+    }
+
+    /// 2. a primal feasible active set method from @p rn (Lawson-Hanson for min 1/2 r^T
+    /// N r + q^T r, r >= 0). Every iterate is feasible and minimises the energy on its
+    /// set, the energy falls strictly from set to set, so no set comes back and the
+    /// method ends; it adds all contacts that approach (u_n < 0) at once and drops, by a
+    /// step back, those whose impulse would turn negative. True if it met the tolerance.
+    bool
+    primal(NormalProblem           &N,
+           Eigen::VectorXd         &rn,
+           const double             tolerance,
+           const unsigned int       max_iterations,
+           ActiveSetSolver::Result &result)
+    {
+      const unsigned int nc = N.nc;
+      std::vector<char>  set(nc);
+      for (unsigned int i = 0; i < nc; ++i)
+        set[i] = rn(i) > 0;
+      // energy 1/2 r.N r + q.r = 1/2 r.(u + q)
+      const auto energy = [&](const Eigen::VectorXd &x, const Eigen::VectorXd &ux) {
+        return 0.5 * x.dot(ux + N.q);
+      };
+      double             last_energy = energy(rn, N.velocity(rn));
+      bool               single      = false; // add only the fastest approaching
+      Eigen::VectorXd    z, un;
+      const unsigned int most = max_iterations + 4 * nc;
+      for (unsigned int k = 1; k <= most; ++k)
+        {
+          ++result.iterations;
+          ++result.primal_iterations;
+          if (!N.sets.solve(set, z))
+            break;
+          double alpha = 1;
+          for (unsigned int i = 0; i < nc; ++i)
+            if (set[i] && z(i) <= 0)
+              alpha = std::min(alpha, rn(i) > 0 ? rn(i) / (rn(i) - z(i)) : 0.0);
+          if (alpha < 1)
+            {
+              // step back to where the first impulse reaches zero; drop those at zero
+              rn += alpha * (z - rn);
+              const double zero = 1e-14 * rn.lpNorm<Eigen::Infinity>();
+              for (unsigned int i = 0; i < nc; ++i)
+                if (set[i] && z(i) <= 0 && rn(i) <= zero)
+                  {
+                    set[i] = false;
+                    rn(i)  = 0;
+                  }
+              continue;
+            }
+          rn = z;
+          un = N.velocity(rn);
+          if (N.error_of(rn) <= tolerance)
+            return true;
+          // a pass that only dropped again what it had added (several contacts at once
+          // can each be useless): add the fastest approaching one alone, which lowers
+          // the energy; if even that does not, it is round-off
+          const double e = energy(rn, un);
+          if (e >= last_energy)
+            {
+              if (single)
+                break;
+              single = true;
+            }
+          else
+            single = false;
+          last_energy        = e;
+          unsigned int worst = nc;
+          for (unsigned int i = 0; i < nc; ++i)
+            if (!set[i] && un(i) < 0)
+              {
+                if (worst == nc || un(i) / std::sqrt(N.diagonal(i)) <
+                                       un(worst) / std::sqrt(N.diagonal(worst)))
+                  worst = i;
+                if (!single)
+                  set[i] = true;
+              }
+          if (worst == nc)
+            break; // no contact approaches, but the error is above the tolerance
+          set[worst] = true;
+        }
+      return false;
+    }
+  } // namespace
 
   ActiveSetSolver::Result
   ActiveSetSolver::solve(const FrictionContactProblem &problem,
@@ -429,202 +259,34 @@ namespace softgrain
           u = problem.velocity(r);
           return result;
         }
-
-    // N = S + sum_w c_w e_w e_w^T: S the normal-normal entries of W (body blocks,
-    // sparse), e_w the indicator of the contacts on wall w. The wall terms are kept
-    // as rank-one factors (Woodbury) rather than written out: a wall with m contacts
-    // would add m^2 entries (1.3 GB at N_p = 256 from the deposit)
-    // (W's rows are sorted, so S's are: built in place, without triplets to sort)
-    std::vector<int>    S_outer(nc + 1, 0), S_inner;
-    std::vector<double> S_values;
-    S_inner.reserve(problem.W.nonZeros() / 3);
-    S_values.reserve(problem.W.nonZeros() / 3);
+    NormalProblem   N(problem);
+    Eigen::VectorXd rn(nc);
     for (unsigned int i = 0; i < nc; ++i)
-      {
-        for (RowMajorMatrix::InnerIterator it(problem.W, 2 * i); it; ++it)
-          if (it.col() % 2 == 0)
-            {
-              S_inner.push_back(it.col() / 2);
-              S_values.push_back(it.value());
-            }
-        S_outer[i + 1] = S_inner.size();
-      }
-    const RowMajorMatrix S = Eigen::Map<const RowMajorMatrix>(
-        nc, nc, S_inner.size(), S_outer.data(), S_inner.data(), S_values.data());
-    const auto     &walls    = problem.rank_one;
-    Eigen::VectorXd diagonal = S.diagonal();
-    for (const auto &term : walls)
-      for (const unsigned int i : term.contacts)
-        diagonal(i) += term.coefficient;
-    Eigen::VectorXd q(nc), rn(nc);
-    for (unsigned int i = 0; i < nc; ++i)
-      {
-        q(i)  = problem.q(2 * i);
-        rn(i) = std::max(r(2 * i), 0.0);
-      }
-    // r_A solving N_AA r_A = -q_A on the contacts with @p active set (others zero);
-    // false where N_AA is not numerically positive definite
-    SetSolutions sets(S, walls, q);
-    const auto   solve_on = [&](const std::vector<char> &active, Eigen::VectorXd &x) {
-      return sets.solve(active, x);
-    };
-    const auto N_times = [&](const Eigen::VectorXd &x) {
-      return sets.apply_N(x);
-    };
-    Eigen::VectorXd un       = N_times(rn) + q;
-    const auto      error_of = [&](const Eigen::VectorXd &x) {
-      Eigen::VectorXd full_r = Eigen::VectorXd::Zero(2 * nc);
-      for (unsigned int i = 0; i < nc; ++i)
-        full_r(2 * i) = std::max(x(i), 0.0);
-      return natural_map_error(problem, full_r, problem.velocity(full_r));
-    };
-
-    // 1. primal-dual active set: fast (a few iterations from a warm start), but
-    // without a guarantee where N is not an M-matrix: the set can cycle
-    std::vector<char> active(nc), previous;
-    for (unsigned int i = 0; i < nc; ++i)
-      active[i] = diagonal(i) > 0 && rn(i) - un(i) / diagonal(i) > 0;
-    bool            pdas_converged = false;
-    Eigen::VectorXd best           = rn.cwiseMax(0.0);
-    double          best_error     = error_of(best);
-    // error_of(rn) where known (-1: not), so that the test after the loop does not
-    // measure it again
-    double rn_error = -1;
-    // the sets tried: one that comes back is a cycle, which the iteration would only
-    // repeat up to max_iterations (at N_p = 64, P/E ~0.01: sets of period 3 from the
-    // 7th iteration on, 30 factorisations before the primal method took 4)
-    std::vector<std::vector<char>> tried{active};
-    for (unsigned int k = 1; k <= max_iterations; ++k)
-      {
-        result.iterations = k;
-        if (!solve_on(active, rn))
-          {
-            rn_error = -1;
-            break;
-          }
-        un = N_times(rn) + q;
-        // an iterate within the tolerance ends it even where the next set would differ:
-        // at a degenerate contact (r_n = u_n = 0 in the solution) round-off in r_n and
-        // u_n flips the contact in and out of the set for ever
-        const double error = error_of(rn);
-        rn_error           = error;
-        if (error <= tolerance)
-          {
-            pdas_converged = true;
-            break;
-          }
-        previous = active;
-        for (unsigned int i = 0; i < nc; ++i)
-          active[i] = rn(i) - un(i) / diagonal(i) > 0;
-        if (active == previous)
-          {
-            pdas_converged = true;
-            break;
-          }
-        if (error < best_error)
-          {
-            best_error = error;
-            best       = rn.cwiseMax(0.0);
-          }
-        if (std::find(tried.begin(), tried.end(), active) != tried.end())
-          break;
-        tried.push_back(active);
-      }
-
-    // 2. where it did not settle (or settled above the tolerance): a primal feasible
-    // active set method from its best iterate (Lawson-Hanson for min 1/2 r^T N r + q^T r,
-    // r >= 0). Every iterate is feasible and minimises the energy on its set, the energy
-    // falls strictly from set to set, so no set comes back and the method ends; it adds
-    // all contacts that approach (u_n < 0) at once and drops, by a step back, those whose
-    // impulse would turn negative
-    if (rn_error < 0)
-      rn_error = error_of(rn);
-    if (pdas_converged && rn_error <= tolerance)
+      rn(i) = std::max(r(2 * i), 0.0);
+    PrimalDualOutcome outcome = primal_dual(N, rn, tolerance, max_iterations, result);
+    // where it did not settle (or settled above the tolerance): the primal method from
+    // the best iterate
+    if (outcome.error < 0)
+      outcome.error = N.error_of(rn);
+    if (outcome.settled && outcome.error <= tolerance)
       result.converged = true;
     else
       {
-        if (pdas_converged || rn_error < best_error)
-          best = rn.cwiseMax(0.0);
-        rn = best;
-        std::vector<char> set(nc);
-        for (unsigned int i = 0; i < nc; ++i)
-          set[i] = rn(i) > 0;
-        // energy 1/2 r.N r + q.r = 1/2 r.(u + q)
-        const auto energy = [&](const Eigen::VectorXd &x, const Eigen::VectorXd &ux) {
-          return 0.5 * x.dot(ux + q);
-        };
-        double             last_energy = energy(rn, N_times(rn) + q);
-        bool               single      = false; // add only the fastest approaching
-        Eigen::VectorXd    z;
-        const unsigned int most = max_iterations + 4 * nc;
-        for (unsigned int k = 1; k <= most; ++k)
-          {
-            ++result.iterations;
-            ++result.primal_iterations;
-            if (!solve_on(set, z))
-              break;
-            double alpha = 1;
-            for (unsigned int i = 0; i < nc; ++i)
-              if (set[i] && z(i) <= 0)
-                alpha = std::min(alpha, rn(i) > 0 ? rn(i) / (rn(i) - z(i)) : 0.0);
-            if (alpha < 1)
-              {
-                // step back to where the first impulse reaches zero; drop those at zero
-                rn += alpha * (z - rn);
-                const double zero = 1e-14 * rn.lpNorm<Eigen::Infinity>();
-                for (unsigned int i = 0; i < nc; ++i)
-                  if (set[i] && z(i) <= 0 && rn(i) <= zero)
-                    {
-                      set[i] = false;
-                      rn(i)  = 0;
-                    }
-                continue;
-              }
-            rn = z;
-            un = N_times(rn) + q;
-            if (error_of(rn) <= tolerance)
-              {
-                result.converged = true;
-                break;
-              }
-            // a pass that only dropped again what it had added (several contacts
-            // at once can each be useless): add the fastest approaching one alone,
-            // which lowers the energy; if even that does not, it is round-off
-            const double e = energy(rn, un);
-            if (e >= last_energy)
-              {
-                if (single)
-                  break;
-                single = true;
-              }
-            else
-              single = false;
-            last_energy        = e;
-            unsigned int worst = nc;
-            for (unsigned int i = 0; i < nc; ++i)
-              if (!set[i] && un(i) < 0)
-                {
-                  if (worst == nc || un(i) / std::sqrt(diagonal(i)) <
-                                         un(worst) / std::sqrt(diagonal(worst)))
-                    worst = i;
-                  if (!single)
-                    set[i] = true;
-                }
-            if (worst == nc)
-              break; // no contact approaches, but the error is above the tolerance
-            set[worst] = true;
-          }
+        if (outcome.settled || outcome.error < outcome.best_error)
+          outcome.best = rn.cwiseMax(0.0);
+        rn               = outcome.best;
+        result.converged = primal(N, rn, tolerance, max_iterations, result);
       }
     if (!result.converged)
-      if (error_of(best) < error_of(rn))
-        rn = best;
+      if (N.error_of(outcome.best) < N.error_of(rn))
+        rn = outcome.best;
     r.setZero(2 * nc);
     for (unsigned int i = 0; i < nc; ++i)
       r(2 * i) = std::max(rn(i), 0.0);
     u            = problem.velocity(r);
     result.error = natural_map_error(problem, r, u);
     result.converged &= result.error <= tolerance;
-    result.factorisations = sets.factorisations;
+    result.factorisations = N.sets.factorisations();
     return result;
   }
 } // namespace softgrain

@@ -47,60 +47,39 @@ namespace softgrain
     packing = make_sample(sample_parameters);
   }
 
-  std::vector<IsotropicCompressionScene::LevelResult>
-  IsotropicCompressionScene::compress(const bool write_files)
+  namespace
   {
-    threads.apply();
-    dealii::Timer timer;
+    /// The sample's disks as bodies, one triangulation each.
+    std::vector<std::unique_ptr<DeformableBody<2>>>
+    make_bodies(const Sample                 &packing,
+                const ContactSceneParameters &common,
+                const NeoHookeanPlaneStrain  &law)
+    {
+      std::vector<std::unique_ptr<DeformableBody<2>>> bodies;
+      for (const auto &disk : packing.disks)
+        {
+          bodies.push_back(
+              std::make_unique<DeformableBody<2>>(common.finite_element, law));
+          body_meshes::disk(bodies.back()->triangulation(),
+                            disk.centre,
+                            0.5 * disk.diameter,
+                            common.mesh.refinement);
+          bodies.back()->setup();
+        }
+      return bodies;
+    }
 
-    // bodies: one triangulation per disk
-    std::vector<std::unique_ptr<DeformableBody<2>>> bodies;
-    std::vector<DeformableBody<2> *>                pointers;
-    std::vector<const DeformableBody<2> *>          written;
-    std::vector<double>                             area_0, radii;
-    const NeoHookeanPlaneStrain                     law =
-        NeoHookeanPlaneStrain::from_parameters(common.material);
-    for (const auto &disk : packing.disks)
-      {
-        bodies.push_back(std::make_unique<DeformableBody<2>>(common.finite_element, law));
-        body_meshes::disk(bodies.back()->triangulation(),
-                          disk.centre,
-                          0.5 * disk.diameter,
-                          common.mesh.refinement);
-        bodies.back()->setup();
-        pointers.push_back(bodies.back().get());
-        written.push_back(bodies.back().get());
-        area_0.push_back(bodies.back()->reference_volume());
-        radii.push_back(0.5 * disk.diameter);
-      }
-    const double d = packing.mean_diameter;
-
-    BoxWalls             walls(common.walls, 0, packing.side, 0, packing.side);
-    MoreauJeanIntegrator integrator(pointers,
-                                    walls.walls(),
-                                    common.material.density,
-                                    common.time_integration,
-                                    common.contact_solver,
-                                    body_contact,
-                                    d);
-    if (log)
-      {
-        std::size_t n_dofs = 0;
-        for (const auto &body : bodies)
-          n_dofs += body->n_dofs();
-        *log << "isotropic compression: " << packing.disks.size() << " disks, Q"
-             << common.finite_element.degree << " refinement " << common.mesh.refinement
-             << ", " << n_dofs << " DoFs, box " << packing.side << " (phi "
-             << sample_parameters.initial_phi << "), mu " << body_contact.friction << ", "
-             << dealii::MultithreadInfo::n_threads() << " threads" << std::endl;
-      }
-
-    const double E = law.youngs_modulus();
-    // the granular state of the current contact forces (Love-Weber over the box),
-    // stresses in units of E; rattlers: fewer than 3 loaded contacts without
-    // friction, 2 with
-    const unsigned int min_contacts = body_contact.friction > 0 ? 2 : 3;
-    const auto         granular_now = [&]() {
+    /// The granular state of the current contact forces (Love-Weber over the box),
+    /// stresses over @p E, and the number of node contacts that carry a force.
+    std::pair<GranularState, std::size_t>
+    granular_state_now(const MoreauJeanIntegrator                            &integrator,
+                       const std::vector<std::unique_ptr<DeformableBody<2>>> &bodies,
+                       const std::vector<double>                             &radii,
+                       const BoxWalls                                        &walls,
+                       const double                                           d,
+                       const double                                           E,
+                       const unsigned int min_contacts)
+    {
       std::vector<Point<2>> centroids(bodies.size());
       for (unsigned int b = 0; b < bodies.size(); ++b)
         centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
@@ -120,7 +99,71 @@ namespace softgrain
       state.sigma /= E;
       state.pressure /= E;
       state.sigma_l /= E;
-      return std::make_pair(state, forces.size());
+      return {state, forces.size()};
+    }
+
+    /// The areas enclosed by the bodies' boundary polygons, summed (in one running
+    /// sum over bodies and nodes).
+    double
+    polygon_areas(const MoreauJeanIntegrator &integrator)
+    {
+      double area = 0;
+      for (unsigned int b = 0; b < integrator.n_bodies(); ++b)
+        {
+          const std::size_t n = integrator.nodes(b).size();
+          for (unsigned int a = 0; a < n; ++a)
+            {
+              const Point<2> p = integrator.node_position(a, b),
+                             q = integrator.node_position((a + 1) % n, b);
+              area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+            }
+        }
+      return area;
+    }
+  } // namespace
+
+  std::vector<IsotropicCompressionScene::LevelResult>
+  IsotropicCompressionScene::compress(const bool write_files)
+  {
+    threads.apply();
+    dealii::Timer               timer;
+    const NeoHookeanPlaneStrain law =
+        NeoHookeanPlaneStrain::from_parameters(common.material);
+    const auto                             bodies = make_bodies(packing, common, law);
+    std::vector<DeformableBody<2> *>       pointers;
+    std::vector<const DeformableBody<2> *> written;
+    std::vector<double>                    area_0, radii;
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+      {
+        pointers.push_back(bodies[b].get());
+        written.push_back(bodies[b].get());
+        area_0.push_back(bodies[b]->reference_volume());
+        radii.push_back(0.5 * packing.disks[b].diameter);
+      }
+    const double         d = packing.mean_diameter, E = law.youngs_modulus();
+    BoxWalls             walls(common.walls, 0, packing.side, 0, packing.side);
+    MoreauJeanIntegrator integrator(pointers,
+                                    walls.walls(),
+                                    common.material.density,
+                                    common.time_integration,
+                                    common.contact_solver,
+                                    body_contact,
+                                    d);
+    if (log)
+      {
+        std::size_t n_dofs = 0;
+        for (const auto &body : bodies)
+          n_dofs += body->n_dofs();
+        *log << "isotropic compression: " << packing.disks.size() << " disks, Q"
+             << common.finite_element.degree << " refinement " << common.mesh.refinement
+             << ", " << n_dofs << " DoFs, box " << packing.side << " (phi "
+             << sample_parameters.initial_phi << "), mu " << body_contact.friction << ", "
+             << dealii::MultithreadInfo::n_threads() << " threads" << std::endl;
+      }
+    // rattlers: fewer than 3 loaded contacts without friction, 2 with
+    const unsigned int min_contacts = body_contact.friction > 0 ? 2 : 3;
+    const auto         granular_now = [&]() {
+      return granular_state_now(integrator, bodies, radii, walls, d, E, min_contacts);
     };
     TimeStepController time_steps(common.time_steps);
     LevelRunner        runner(
@@ -147,6 +190,12 @@ namespace softgrain
 
         // --- measurements at equilibrium
         row.P_over_E = walls.contact_pressure(integrator.wall_contact_forces()) / E;
+        // phi from the boundary polygons: the contact geometry (node-to-segment keeps
+        // nodes outside the other bodies' polygons, not the curved element edges
+        // between them), so sum of polygon areas <= box area; the finite-element areas
+        // exceed the polygons by the edge bulges (2.5 % at 16 boundary nodes: a
+        // regular 16-gon has 0.9745 of its circle's area, the Q2 disk 0.9992) and can
+        // give phi > 1 near full compression
         double solid = 0;
         for (unsigned int b = 0; b < bodies.size(); ++b)
           {
@@ -155,26 +204,9 @@ namespace softgrain
             row.max_area_change =
                 std::max(row.max_area_change, std::abs(A - area_0[b]) / area_0[b]);
           }
-        const double box = walls.width() * walls.height();
-        row.phi_fe       = solid / box;
-        // phi from the boundary polygons: the contact geometry (node-to-segment keeps
-        // nodes outside the other bodies' polygons, not the curved element edges
-        // between them), so sum of polygon areas <= box area; the finite-element areas
-        // exceed the polygons by the edge bulges (2.5 % at 16 boundary nodes: a
-        // regular 16-gon has 0.9745 of its circle's area, the Q2 disk 0.9992) and can
-        // give phi > 1 near full compression
-        double polygons = 0;
-        for (unsigned int b = 0; b < bodies.size(); ++b)
-          {
-            const auto &nodes = integrator.nodes(b);
-            for (unsigned int a = 0; a < nodes.size(); ++a)
-              {
-                const Point<2> p = integrator.node_position(a, b),
-                               q = integrator.node_position((a + 1) % nodes.size(), b);
-                polygons += 0.5 * (p[0] * q[1] - q[0] * p[1]);
-              }
-          }
-        row.phi                                   = polygons / box;
+        const double box                          = walls.width() * walls.height();
+        row.phi_fe                                = solid / box;
+        row.phi                                   = polygon_areas(integrator) / box;
         std::tie(row.granular, row.node_contacts) = granular_now();
         row.max_penetration = row.run.max_penetration / packing.d_min;
         row.penetration     = row.run.last.max_penetration / packing.d_min;
@@ -191,21 +223,59 @@ namespace softgrain
                   l == 0 ? "first" : "last", l + 1, row.P_over_E, written, walls.walls());
           }
         if (log)
-          {
-            const double elapsed = timer.wall_time();
-            *log << "  level " << std::setw(3) << l + 1 << "/" << P.size() << "  P/E "
-                 << std::setw(10) << std::setprecision(4) << row.P_over_E << " (granular "
-                 << std::setprecision(4) << row.granular.pressure << ")  phi "
-                 << std::setw(8) << std::setprecision(6) << row.phi << "  Z "
-                 << std::setprecision(3) << row.granular.Z << "  steps " << row.run.steps
-                 << "  newton " << row.run.newton_iterations << "  nlgs "
-                 << row.run.nlgs_sweeps << "  elapsed " << std::setprecision(3) << elapsed
-                 << " s  remaining ~" << std::setprecision(3)
-                 << elapsed / (l + 1) * (P.size() - l - 1) << " s" << std::endl;
-          }
+          log_level(l, P.size(), row, timer.wall_time());
       }
     return levels;
   }
+
+  void
+  IsotropicCompressionScene::log_level(const std::size_t  l,
+                                       const std::size_t  n_levels,
+                                       const LevelResult &row,
+                                       const double       elapsed) const
+  {
+    *log << "  level " << std::setw(3) << l + 1 << "/" << n_levels << "  P/E "
+         << std::setw(10) << std::setprecision(4) << row.P_over_E << " (granular "
+         << std::setprecision(4) << row.granular.pressure << ")  phi " << std::setw(8)
+         << std::setprecision(6) << row.phi << "  Z " << std::setprecision(3)
+         << row.granular.Z << "  steps " << row.run.steps << "  newton "
+         << row.run.newton_iterations << "  nlgs " << row.run.nlgs_sweeps << "  elapsed "
+         << std::setprecision(3) << elapsed << " s  remaining ~" << std::setprecision(3)
+         << elapsed / (l + 1) * (n_levels - l - 1) << " s" << std::endl;
+  }
+
+  namespace
+  {
+    using Row = IsotropicCompressionScene::LevelResult;
+
+    // one line per column
+    // clang-format off
+    /// The columns of a level's cost: iterations, solver work, steps, times.
+    void
+    add_work_columns(RowTable<Row> &table)
+    {
+      table
+        .column("newton_iterations", [](const Row &r, auto) { return r.run.newton_iterations; })
+        .column("nlgs_iterations", [](const Row &r, auto) { return r.run.nlgs_sweeps; })
+        .column("nlgs_error", [](const Row &r, auto) { return r.run.max_nlgs_error; })
+        .column("contact_solves", [](const Row &r, auto) { return r.run.work.contact_solves; })
+        .column("active_set_iterations", [](const Row &r, auto) { return r.run.work.active_set_iterations; })
+        .column("primal_iterations", [](const Row &r, auto) { return r.run.work.primal_iterations; })
+        .column("active_set_factorisations", [](const Row &r, auto) { return r.run.work.active_set_factorisations; })
+        .column("body_factorisations", [](const Row &r, auto) { return r.run.work.body_factorisations; })
+        .column("granular_rejections", [](const Row &r, auto) { return r.run.granular_rejections; })
+        .column("steps", [](const Row &r, auto) { return r.run.steps; })
+        .column("cuts", [](const Row &r, auto) { return r.run.cuts; })
+        .column("mass_shifts", [](const Row &r, auto) { return r.run.mass_shifts; })
+        .column("seconds", [](const Row &r, auto) { return r.seconds; })
+        .column("assembly_seconds", [](const Row &r, auto) { return r.run.work.assembly_seconds; })
+        .column("factorisation_seconds", [](const Row &r, auto) { return r.run.work.factorisation_seconds; })
+        .column("condensation_seconds", [](const Row &r, auto) { return r.run.work.condensation_seconds; })
+        .column("detection_seconds", [](const Row &r, auto) { return r.run.work.detection_seconds; })
+        .column("contact_seconds", [](const Row &r, auto) { return r.run.work.contact_seconds; });
+    }
+    // clang-format on
+  } // namespace
 
   void
   IsotropicCompressionScene::write_statistics(
@@ -217,162 +287,34 @@ namespace softgrain
         phi.push_back(row.phi);
         P.push_back(row.P_over_E);
       }
-    const auto   K     = bulk_modulus_models::finite_difference(phi, P);
-    const double phi_1 = levels[0].phi;
-    using Row          = LevelResult;
+    const auto    K     = bulk_modulus_models::finite_difference(phi, P);
+    const double  phi_1 = levels[0].phi;
     RowTable<Row> table;
+    // one line per column
+    // clang-format off
     table
-        .column("level",
-                [](const Row &, std::size_t l) {
-                  return l + 1.0;
-                })
-        .column("applied_P_over_E",
-                [](const Row &r, auto) {
-                  return r.applied_P_over_E;
-                })
-        .column("P_over_E",
-                [](const Row &r, auto) {
-                  return r.P_over_E;
-                })
-        .column("P_over_E_granular",
-                [](const Row &r, auto) {
-                  return r.granular.pressure;
-                })
-        .column("sigma_xx",
-                [](const Row &r, auto) {
-                  return r.granular.sigma[0][0];
-                })
-        .column("sigma_yy",
-                [](const Row &r, auto) {
-                  return r.granular.sigma[1][1];
-                })
-        .column("sigma_xy",
-                [](const Row &r, auto) {
-                  return 0.5 * (r.granular.sigma[0][1] + r.granular.sigma[1][0]);
-                })
-        .column("phi",
-                [](const Row &r, auto) {
-                  return r.phi;
-                })
-        .column("phi_fe",
-                [](const Row &r, auto) {
-                  return r.phi_fe;
-                })
-        .column("eps_v",
-                [phi_1](const Row &r, auto) {
-                  return -std::log(phi_1 / r.phi);
-                })
-        .column("K_over_E",
-                [&K](const Row &, std::size_t l) {
-                  return K[l];
-                })
-        .column("Z",
-                [](const Row &r, auto) {
-                  return r.granular.Z;
-                })
-        .column("contacts",
-                [](const Row &r, auto) {
-                  return r.granular.pairs;
-                })
-        .column("node_contacts",
-                [](const Row &r, auto) {
-                  return r.node_contacts;
-                })
-        .column("rattlers",
-                [](const Row &r, auto) {
-                  return r.granular.rattlers;
-                })
-        .column("sigma_l",
-                [](const Row &r, auto) {
-                  return r.granular.sigma_l;
-                })
-        .column("eps_l",
-                [](const Row &r, auto) {
-                  return r.granular.eps_l;
-                })
-        .column("max_penetration",
-                [](const Row &r, auto) {
-                  return r.max_penetration;
-                })
-        .column("penetration",
-                [](const Row &r, auto) {
-                  return r.penetration;
-                })
-        .column("area_change",
-                [](const Row &r, auto) {
-                  return r.max_area_change;
-                })
-        .column("newton_iterations",
-                [](const Row &r, auto) {
-                  return r.run.newton_iterations;
-                })
-        .column("nlgs_iterations",
-                [](const Row &r, auto) {
-                  return r.run.nlgs_sweeps;
-                })
-        .column("nlgs_error",
-                [](const Row &r, auto) {
-                  return r.run.max_nlgs_error;
-                })
-        .column("contact_solves",
-                [](const Row &r, auto) {
-                  return r.run.work.contact_solves;
-                })
-        .column("active_set_iterations",
-                [](const Row &r, auto) {
-                  return r.run.work.active_set_iterations;
-                })
-        .column("primal_iterations",
-                [](const Row &r, auto) {
-                  return r.run.work.primal_iterations;
-                })
-        .column("active_set_factorisations",
-                [](const Row &r, auto) {
-                  return r.run.work.active_set_factorisations;
-                })
-        .column("body_factorisations",
-                [](const Row &r, auto) {
-                  return r.run.work.body_factorisations;
-                })
-        .column("granular_rejections",
-                [](const Row &r, auto) {
-                  return r.run.granular_rejections;
-                })
-        .column("steps",
-                [](const Row &r, auto) {
-                  return r.run.steps;
-                })
-        .column("cuts",
-                [](const Row &r, auto) {
-                  return r.run.cuts;
-                })
-        .column("mass_shifts",
-                [](const Row &r, auto) {
-                  return r.run.mass_shifts;
-                })
-        .column("seconds",
-                [](const Row &r, auto) {
-                  return r.seconds;
-                })
-        .column("assembly_seconds",
-                [](const Row &r, auto) {
-                  return r.run.work.assembly_seconds;
-                })
-        .column("factorisation_seconds",
-                [](const Row &r, auto) {
-                  return r.run.work.factorisation_seconds;
-                })
-        .column("condensation_seconds",
-                [](const Row &r, auto) {
-                  return r.run.work.condensation_seconds;
-                })
-        .column("detection_seconds",
-                [](const Row &r, auto) {
-                  return r.run.work.detection_seconds;
-                })
-        .column("contact_seconds", [](const Row &r, auto) {
-          return r.run.work.contact_seconds;
-        });
+      .column("level", [](const Row &, std::size_t l) { return l + 1.0; })
+      .column("applied_P_over_E", [](const Row &r, auto) { return r.applied_P_over_E; })
+      .column("P_over_E", [](const Row &r, auto) { return r.P_over_E; })
+      .column("P_over_E_granular", [](const Row &r, auto) { return r.granular.pressure; })
+      .column("sigma_xx", [](const Row &r, auto) { return r.granular.sigma[0][0]; })
+      .column("sigma_yy", [](const Row &r, auto) { return r.granular.sigma[1][1]; })
+      .column("sigma_xy", [](const Row &r, auto) { return 0.5 * (r.granular.sigma[0][1] + r.granular.sigma[1][0]); })
+      .column("phi", [](const Row &r, auto) { return r.phi; })
+      .column("phi_fe", [](const Row &r, auto) { return r.phi_fe; })
+      .column("eps_v", [phi_1](const Row &r, auto) { return -std::log(phi_1 / r.phi); })
+      .column("K_over_E", [&K](const Row &, std::size_t l) { return K[l]; })
+      .column("Z", [](const Row &r, auto) { return r.granular.Z; })
+      .column("contacts", [](const Row &r, auto) { return r.granular.pairs; })
+      .column("node_contacts", [](const Row &r, auto) { return r.node_contacts; })
+      .column("rattlers", [](const Row &r, auto) { return r.granular.rattlers; })
+      .column("sigma_l", [](const Row &r, auto) { return r.granular.sigma_l; })
+      .column("eps_l", [](const Row &r, auto) { return r.granular.eps_l; })
+      .column("max_penetration", [](const Row &r, auto) { return r.max_penetration; })
+      .column("penetration", [](const Row &r, auto) { return r.penetration; })
+      .column("area_change", [](const Row &r, auto) { return r.max_area_change; });
+    // clang-format on
+    add_work_columns(table);
     output.write_atomically("statistics.csv", table.to_csv(levels));
   }
 

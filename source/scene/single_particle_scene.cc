@@ -100,6 +100,62 @@ namespace softgrain
       check(k, r);
   }
 
+  std::unique_ptr<DeformableBody<2>>
+  SingleParticleScene::make_disk(const unsigned int           k,
+                                 const unsigned int           level,
+                                 const NeoHookeanPlaneStrain &law) const
+  {
+    const double            d  = particle.diameter;
+    FiniteElementParameters fe = common.finite_element;
+    fe.degree                  = k;
+    auto body                  = std::make_unique<DeformableBody<2>>(fe, law);
+    body_meshes::disk(body->triangulation(), Point<2>(), 0.5 * d, level);
+    // local refinement around the points where the disk first touches the walls
+    std::vector<Point<2>> touch = {Point<2>(0, -0.5 * d), Point<2>(0, 0.5 * d)};
+    if (!particle.plates)
+      {
+        touch.emplace_back(-0.5 * d, 0);
+        touch.emplace_back(0.5 * d, 0);
+      }
+    double radius = particle.contact_radius * d;
+    for (unsigned int i = 0; i < particle.contact_refinements; ++i, radius /= 2)
+      {
+        for (const auto &cell : body->triangulation().active_cell_iterators())
+          for (const auto &p : touch)
+            if (cell->center().distance(p) < radius)
+              cell->set_refine_flag();
+        body->triangulation().execute_coarsening_and_refinement();
+      }
+    body->setup();
+    return body;
+  }
+
+  namespace
+  {
+    /// The contact half-width from the second moment of the nodal contact forces on
+    /// each plate (walls 2 and 3): a Hertz pressure has sum x^2 f / sum f = a^2 / 4.
+    double
+    contact_half_width(const MoreauJeanIntegrator &integrator)
+    {
+      double a_sqr = 0;
+      for (const unsigned int w : {2u, 3u})
+        {
+          double f = 0, fx = 0, fxx = 0;
+          for (const auto &contact : integrator.contacts())
+            if (contact.wall == static_cast<int>(w))
+              {
+                const double x = integrator.node_position(contact.node)[0];
+                f += contact.r(0);
+                fx += contact.r(0) * x;
+                fxx += contact.r(0) * x * x;
+              }
+          if (f > 0)
+            a_sqr += 0.5 * 4.0 * (fxx / f - (fx / f) * (fx / f));
+        }
+      return std::sqrt(a_sqr);
+    }
+  } // namespace
+
   SingleParticleScene::RunResult
   SingleParticleScene::run_case(const unsigned int k,
                                 const unsigned int level,
@@ -112,34 +168,13 @@ namespace softgrain
     result.refinement = level;
     const double d    = particle.diameter;
 
-    FiniteElementParameters fe = common.finite_element;
-    fe.degree                  = k;
     const NeoHookeanPlaneStrain law =
         NeoHookeanPlaneStrain::from_parameters(common.material);
-    DeformableBody<2> body(fe, law);
-    body_meshes::disk(body.triangulation(), Point<2>(), 0.5 * d, level);
-    {
-      // local refinement around the points where the disk first touches the walls
-      std::vector<Point<2>> touch = {Point<2>(0, -0.5 * d), Point<2>(0, 0.5 * d)};
-      if (!particle.plates)
-        {
-          touch.emplace_back(-0.5 * d, 0);
-          touch.emplace_back(0.5 * d, 0);
-        }
-      double radius = particle.contact_radius * d;
-      for (unsigned int i = 0; i < particle.contact_refinements; ++i, radius /= 2)
-        {
-          for (const auto &cell : body.triangulation().active_cell_iterators())
-            for (const auto &p : touch)
-              if (cell->center().distance(p) < radius)
-                cell->set_refine_flag();
-          body.triangulation().execute_coarsening_and_refinement();
-        }
-    }
-    body.setup();
-    result.cells        = body.triangulation().n_active_cells();
-    result.dofs         = body.n_dofs();
-    const double area_0 = body.current_volume(body.displacement());
+    const auto         disk = make_disk(k, level, law);
+    DeformableBody<2> &body = *disk;
+    result.cells            = body.triangulation().n_active_cells();
+    result.dofs             = body.n_dofs();
+    const double area_0     = body.current_volume(body.displacement());
 
     const double half = 0.5 * particle.box_ratio * d;
     BoxWalls     walls(common.walls, -half, half, -half, half);
@@ -233,24 +268,7 @@ namespace softgrain
       }
     if (particle.plates)
       {
-        // contact half-width from the second moment of the nodal contact forces on each
-        // plate (a Hertz pressure has sum x^2 f / sum f = a^2 / 4), and the approach
-        double a_sqr = 0;
-        for (const unsigned int w : {2u, 3u})
-          {
-            double f = 0, fx = 0, fxx = 0;
-            for (const auto &contact : integrator.contacts())
-              if (contact.wall == static_cast<int>(w))
-                {
-                  const double x = integrator.node_position(contact.node)[0];
-                  f += contact.r(0);
-                  fx += contact.r(0) * x;
-                  fxx += contact.r(0) * x * x;
-                }
-            if (f > 0)
-              a_sqr += 0.5 * 4.0 * (fxx / f - (fx / f) * (fx / f));
-          }
-        result.hertz_half_width = std::sqrt(a_sqr);
+        result.hertz_half_width = contact_half_width(integrator);
         result.approach         = d - walls.height();
         result.contact_nodes    = integrator.contacts().size();
       }
@@ -340,70 +358,26 @@ namespace softgrain
     const auto K = bulk_modulus_models::finite_difference(phi, P);
     using Row    = LevelResult;
     RowTable<Row> table;
+    // one line per column
+    // clang-format off
     table
-        .column("level",
-                [](const Row &, std::size_t l) {
-                  return l + 1.0;
-                })
-        .column("applied_P_over_E",
-                [](const Row &r, auto) {
-                  return r.applied_P_over_E;
-                })
-        .column("P_over_E",
-                [](const Row &r, auto) {
-                  return r.P_over_E;
-                })
-        .column("phi",
-                [](const Row &r, auto) {
-                  return r.phi;
-                })
-        .column("eps_v",
-                [&run](const Row &r, auto) {
-                  return -std::log(run.phi_0 / r.phi);
-                })
-        .column("K_over_E",
-                [&K](const Row &, std::size_t l) {
-                  return K[l];
-                })
-        .column("J_min",
-                [](const Row &r, auto) {
-                  return r.run.last.min_J;
-                })
-        .column("J_max",
-                [](const Row &r, auto) {
-                  return r.run.last.max_J;
-                })
-        .column("area_change",
-                [](const Row &r, auto) {
-                  return r.area_change;
-                })
-        .column("max_penetration_over_d",
-                [](const Row &r, auto) {
-                  return r.max_penetration;
-                })
-        .column("newton_iterations",
-                [](const Row &r, auto) {
-                  return r.run.newton_iterations;
-                })
-        .column("nlgs_iterations",
-                [](const Row &r, auto) {
-                  return r.run.nlgs_sweeps;
-                })
-        .column("nlgs_error",
-                [](const Row &r, auto) {
-                  return r.run.last.nlgs_error;
-                })
-        .column("steps",
-                [](const Row &r, auto) {
-                  return r.run.steps;
-                })
-        .column("cuts",
-                [](const Row &r, auto) {
-                  return r.run.cuts;
-                })
-        .column("seconds", [](const Row &r, auto) {
-          return r.seconds;
-        });
+      .column("level", [](const Row &, std::size_t l) { return l + 1.0; })
+      .column("applied_P_over_E", [](const Row &r, auto) { return r.applied_P_over_E; })
+      .column("P_over_E", [](const Row &r, auto) { return r.P_over_E; })
+      .column("phi", [](const Row &r, auto) { return r.phi; })
+      .column("eps_v", [&run](const Row &r, auto) { return -std::log(run.phi_0 / r.phi); })
+      .column("K_over_E", [&K](const Row &, std::size_t l) { return K[l]; })
+      .column("J_min", [](const Row &r, auto) { return r.run.last.min_J; })
+      .column("J_max", [](const Row &r, auto) { return r.run.last.max_J; })
+      .column("area_change", [](const Row &r, auto) { return r.area_change; })
+      .column("max_penetration_over_d", [](const Row &r, auto) { return r.max_penetration; })
+      .column("newton_iterations", [](const Row &r, auto) { return r.run.newton_iterations; })
+      .column("nlgs_iterations", [](const Row &r, auto) { return r.run.nlgs_sweeps; })
+      .column("nlgs_error", [](const Row &r, auto) { return r.run.last.nlgs_error; })
+      .column("steps", [](const Row &r, auto) { return r.run.steps; })
+      .column("cuts", [](const Row &r, auto) { return r.run.cuts; })
+      .column("seconds", [](const Row &r, auto) { return r.seconds; });
+    // clang-format on
     output.write_atomically("statistics.csv", table.to_csv(run.levels));
     CsvTable shapes({"level", "node", "x", "y"});
     for (std::size_t l = 0; l < run.levels.size(); ++l)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <softgrain/body/cell_assembly.h>
 #include <softgrain/body/finite_element_parameters.h>
 #include <softgrain/material/neo_hookean_plane_strain.h>
 
@@ -32,30 +33,6 @@ namespace softgrain
   {
     const Function<dim>                                *body_force = nullptr;
     std::map<types::boundary_id, const Function<dim> *> tractions;
-  };
-
-  /// What an assembly found: whether the state is admissible (J > 0 at every
-  /// quadrature point and, for three-field, projected dilatation > 0) and the range of J.
-  struct AssemblyStatus
-  {
-    bool admissible = true;
-    /// why not admissible: "det F <= 0" or "J~ <= 0" (three-field dilatation)
-    const char *inadmissible = "";
-    double      min_J        = 1.0;
-    double      max_J        = 1.0;
-    /// sum over DoFs of (sum_q (|P| + kappa) |grad N| JxW)^2, square-rooted: the size
-    /// of the terms whose cancellation forms the residual, for its round-off floor
-    double force_scale = 0.0;
-    /// displacement formulation: potential energy int psi dV - load_factor f_ext . u,
-    /// whose negative gradient is the residual. Three-field: the Hu-Washizu functional
-    /// int psi_iso + U(J~) + p (J - J~) dV - work, a saddle point, so not a merit.
-    double energy = 0.0;
-    /// whether @p energy may be used as a line-search merit (minimum at equilibrium)
-    bool energy_is_merit = true;
-    /// three-field: sum over cells of (mu |r_J|)^2 + |r_p|^2 with the cell residuals
-    /// r_J = int N (J - J~) dV and r_p = int N (U'(J~) - p) dV (units of force);
-    /// add to the squared displacement residual to judge convergence
-    double cell_residual_sqr = 0.0;
   };
 
   /// One hyperelastic body on its own Triangulation and DoFHandler (total Lagrangian,
@@ -261,8 +238,6 @@ namespace softgrain
     }
 
   private:
-    struct CellWorkspace;
-
     template <typename MatrixType>
     AssemblyStatus
     assemble_system(const Vector<double>            &state,

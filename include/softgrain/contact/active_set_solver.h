@@ -4,8 +4,6 @@
 
 #include <Eigen/Dense>
 
-struct cholmod_common_struct; // CHOLMOD's settings (cholmod.h)
-
 namespace softgrain
 {
   /// Active set methods for a frictionless problem (all mu = 0), i.e. the LCP
@@ -16,16 +14,17 @@ namespace softgrain
   /// First the primal-dual active set method (Hintermueller, Ito, Kunisch): guess the
   /// contacts that carry an impulse (r_n - u_n / N_ii > 0), solve N_AA r_A = -q_A, repeat
   /// until the set does not change or the iterate meets the tolerance. A set is solved
-  /// from a sparse Cholesky factorisation of a base set's block (CHOLMOD's supernodal
-  /// LL^T from 1500 contacts on, Eigen's simplicial LDL^T below) and a small dense
-  /// capacitance system on the contacts in which the two sets differ; a set far from the
-  /// base is factorised and becomes the base. Exact where it settles, in a few iterations
-  /// from a warm start, independently of the conditioning that slows Gauss-Seidel (many
-  /// nodes of one body pair share its rigid-body compliance). N is not an M-matrix, so
-  /// the set can cycle: in a frictionless N_p = 64 compression it did 300 times in the
-  /// first 19 pressure levels (from the first on), and each time the NLGS had to take
-  /// over (some of these may have been the round-off flip of a degenerate contact, r_n =
-  /// u_n = 0 in the solution, in and out of the set: the tolerance test now ends those).
+  /// (ActiveSetFactorisation) from a sparse Cholesky factorisation of a base set's block
+  /// (CHOLMOD's supernodal LL^T from 1500 contacts on, Eigen's simplicial LDL^T below)
+  /// and a small dense capacitance system on the contacts in which the two sets differ; a
+  /// set far from the base is factorised and becomes the base. Exact where it settles, in
+  /// a few iterations from a warm start, independently of the conditioning that slows
+  /// Gauss-Seidel (many nodes of one body pair share its rigid-body compliance). N is not
+  /// an M-matrix, so the set can cycle: in a frictionless N_p = 64 compression it did 300
+  /// times in the first 19 pressure levels (from the first on), and each time the NLGS
+  /// had to take over (some of these may have been the round-off flip of a degenerate
+  /// contact, r_n = u_n = 0 in the solution, in and out of the set: the tolerance test
+  /// now ends those).
   ///
   /// Where its set comes back (a cycle) or it has not settled after @p max_iterations,
   /// a primal feasible active set method (Lawson-Hanson) starts from its best iterate:
@@ -55,12 +54,5 @@ namespace softgrain
           Eigen::VectorXd              &u,
           double                        tolerance,
           unsigned int                  max_iterations = 30);
-
-    /// The settings of the supernodal factorisation: AMD ordering only (the default
-    /// strategy would also try METIS where the fill is high), nothing printed (a
-    /// non-positive pivot is an answer, not an error). Shared with bench_contact,
-    /// which times that factorisation alone.
-    static void
-    set_supernodal_options(cholmod_common_struct &common);
   };
 } // namespace softgrain

@@ -67,6 +67,12 @@ namespace softgrain
   private:
     void
     write_statistics(const std::vector<LevelResult> &levels) const;
+    /// the progress line of level @p l
+    void
+    log_level(std::size_t        l,
+              std::size_t        n_levels,
+              const LevelResult &row,
+              double             elapsed) const;
 
     OutputDirectory                 output;
     std::string                     parameters_used; ///< written to parameters.prm

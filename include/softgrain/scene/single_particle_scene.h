@@ -9,6 +9,7 @@
 #include <softgrain/scene/scene.h>
 
 #include <iosfwd>
+#include <memory>
 #include <vector>
 
 namespace softgrain
@@ -82,6 +83,9 @@ namespace softgrain
     }
 
   private:
+    /// the disk of degree @p k after @p level refinements and the local ones
+    std::unique_ptr<DeformableBody<2>>
+    make_disk(unsigned int k, unsigned int level, const NeoHookeanPlaneStrain &law) const;
     void
     run_study() const;
     void
