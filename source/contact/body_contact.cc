@@ -90,6 +90,12 @@ namespace softgrain
       return best;
     }
 
+    namespace
+    {
+      /// the sine of the turn below which a vertex counts as reflex (3 degrees)
+      constexpr double reflex_turn_sine = 0.05;
+    } // namespace
+
     bool
     is_reflex_vertex(const std::vector<Point<2>> &polygon, const unsigned int v)
     {
@@ -99,7 +105,8 @@ namespace softgrain
       // sin of the turn below -0.05 (3 degrees): a nearly straight vertex (a flat
       // interface) flips between convex and reflex with round-off-sized motion, and
       // a second, nearly parallel constraint there only makes W singular
-      return into[0] * out[1] - into[1] * out[0] < -0.05 * into.norm() * out.norm();
+      return into[0] * out[1] - into[1] * out[0] <
+             -reflex_turn_sine * into.norm() * out.norm();
     }
 
     namespace

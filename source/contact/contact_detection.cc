@@ -77,7 +77,7 @@ namespace softgrain
         double           approach = std::max(wall.velocity, 0.0);
         // free flight only where the contacts of the last step did not hold the wall
         if (wall.mode == RigidWall::Mode::pressure &&
-            wall_force[w] < 0.5 * wall.applied_force())
+            wall_force[w] < held_wall_fraction * wall.applied_force())
           approach += h * wall.applied_force() / wall.mass;
         else if (wall.mode == RigidWall::Mode::velocity)
           approach = std::max(wall.prescribed_velocity(h), 0.0);

@@ -39,6 +39,9 @@ namespace softgrain
     /// A node deeper than this fraction of the body size inside another body's
     /// polygon is no candidate: its closest segment may be on the far side.
     static constexpr double trusted_depth_fraction = 0.1;
+    /// A pressure wall whose contacts carried less than this fraction of its applied
+    /// force in the last step is in free flight: its reach grows by h^2 P L / m.
+    static constexpr double held_wall_fraction = 0.5;
 
     explicit ContactDetection(const Settings &settings);
 
