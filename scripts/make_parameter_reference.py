@@ -33,7 +33,7 @@ def parse(text):
         elif s == "end":
             path.pop()
         elif s.startswith("set "):
-            name, _, value = s[4:].partition(" = ")
+            name, _, value = s[4:].partition("=")
             entries.append(("/".join(path), name.strip(), value.strip(), allowed,
                             " ".join(doc)))
             doc, allowed = [], ""
@@ -41,7 +41,7 @@ def parse(text):
 
 
 def cell(text):
-    return text.replace("|", "\\|") if text else " "
+    return text.replace("|", "\\|")
 
 
 def render(entries):
@@ -64,8 +64,8 @@ def render(entries):
                 "| parameter | default | allowed | meaning |", "|---|---|---|---|"]
         for s, name, value, allowed, doc in entries:
             if s == section:
-                out.append(f"| {cell(name)} | `{cell(value)}` | {cell(allowed)} | "
-                           f"{cell(doc)} |")
+                default = f"`{cell(value)}`" if value else "(empty)"
+                out.append(f"| {cell(name)} | {default} | {cell(allowed)} | {cell(doc)} |")
     return "\n".join(out) + "\n"
 
 
