@@ -38,6 +38,17 @@ set_source_files_properties(${CMAKE_SOURCE_DIR}/source/contact/active_set_factor
   PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY})
 deal_ii_setup_target(softgrain_core)
+# deal.II's, Trilinos' and Eigen's headers are most of every translation unit's compile
+# time: parsed once into a precompiled header, which the tests and benches reuse
+option(SOFTGRAIN_PRECOMPILED_HEADERS "Precompile the deal.II and Eigen headers" ON)
+if(SOFTGRAIN_PRECOMPILED_HEADERS)
+  target_precompile_headers(softgrain_core PRIVATE
+    <deal.II/base/parameter_handler.h> <deal.II/base/point.h> <deal.II/base/tensor.h>
+    <deal.II/dofs/dof_handler.h> <deal.II/fe/fe_system.h> <deal.II/fe/fe_values.h>
+    <deal.II/fe/mapping_q.h> <deal.II/grid/tria.h> <deal.II/lac/affine_constraints.h>
+    <deal.II/lac/sparse_matrix.h> <deal.II/lac/trilinos_sparse_matrix.h>
+    <deal.II/lac/vector.h> <Eigen/Dense> <Eigen/Sparse>)
+endif()
 
 add_executable(softgrain source/main.cc)
 target_link_libraries(softgrain softgrain_core)

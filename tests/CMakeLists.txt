@@ -14,6 +14,9 @@ function(softgrain_add_test_executable name)
     SOFTGRAIN_FC2D_DIR="${SOFTGRAIN_FC2D_DIR}"
     SOFTGRAIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
   deal_ii_setup_target(${name})
+  if(SOFTGRAIN_PRECOMPILED_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM softgrain_core)
+  endif()
 endfunction()
 
 softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc
