@@ -83,18 +83,8 @@ namespace softgrain
       std::vector<Point<2>> centroids(bodies.size());
       for (unsigned int b = 0; b < bodies.size(); ++b)
         centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
-      std::vector<ContactForce> forces;
-      for (const auto &c : integrator.contacts())
-        {
-          const Tensor<1, 2> t({-c.normal[1], c.normal[0]});
-          ContactForce       f;
-          f.body  = c.body;
-          f.other = c.wall >= 0 ? -1 - c.wall : static_cast<int>(c.other);
-          f.force = c.force(0) * c.normal + c.force(1) * t;
-          f.point = integrator.node_position(c.node, c.body);
-          forces.push_back(f);
-        }
-      GranularState state = granular_state(
+      const std::vector<ContactForce> forces = contact_forces(integrator);
+      GranularState                   state  = granular_state(
           forces, centroids, radii, walls.width() * walls.height(), d, min_contacts);
       state.sigma /= E;
       state.pressure /= E;

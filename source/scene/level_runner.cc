@@ -9,6 +9,23 @@
 
 namespace softgrain
 {
+  std::vector<ContactForce>
+  contact_forces(const MoreauJeanIntegrator &integrator)
+  {
+    std::vector<ContactForce> forces;
+    for (const auto &c : integrator.contacts())
+      {
+        const Tensor<1, 2> t({-c.normal[1], c.normal[0]});
+        ContactForce       f;
+        f.body  = c.body;
+        f.other = c.wall >= 0 ? -1 - c.wall : static_cast<int>(c.other);
+        f.force = c.force(0) * c.normal + c.force(1) * t;
+        f.point = integrator.node_position(c.node, c.body);
+        forces.push_back(f);
+      }
+    return forces;
+  }
+
   LevelRunner::LevelRunner(MoreauJeanIntegrator       &integrator_,
                            BoxWalls                   &walls_,
                            const EquilibriumCriterion &criterion_,

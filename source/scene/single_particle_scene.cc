@@ -202,18 +202,7 @@ namespace softgrain
     const double         E      = law.youngs_modulus();
     const unsigned int   n_wall = 3; // rattler: fewer loaded contacts (frictionless)
     const auto           granular_now = [&]() {
-      std::vector<ContactForce> forces;
-      for (const auto &c : integrator.contacts())
-        {
-          ContactForce f;
-          f.body  = c.body;
-          f.other = -1 - c.wall;
-          f.force = c.force(0) * c.normal +
-                    c.force(1) * Tensor<1, 2>({-c.normal[1], c.normal[0]});
-          f.point = integrator.node_position(c.node);
-          forces.push_back(f);
-        }
-      GranularState state = granular_state(forces,
+      GranularState state = granular_state(contact_forces(integrator),
                                            {body.current_centroid(body.displacement())},
                                            {0.5 * d},
                                            walls.width() * walls.height(),
@@ -398,9 +387,9 @@ namespace softgrain
                                      const std::vector<double> &phi,
                                      const std::vector<double> &P) const
   {
-    const NeoHookeanPlaneStrain material =
+    const NeoHookeanPlaneStrain law =
         NeoHookeanPlaneStrain::from_parameters(common.material);
-    const double kappa_over_mu = material.bulk_modulus() / material.shear_modulus();
+    const double kappa_over_mu = law.bulk_modulus() / law.shear_modulus();
     JsonSummary  summary;
     summary.set("phi_p0", run.phi_0);
     summary.set("levels", static_cast<unsigned int>(run.levels.size()));
@@ -433,7 +422,6 @@ namespace softgrain
       {
         // Hertz (plane strain cylinder): a^2 = 4 P R / (pi E*), E* = E / (1 - nu^2);
         // approach delta = 2 P (1 - nu^2) / (pi E) (2 ln(4 R / a) - 1)
-        const NeoHookeanPlaneStrain &law = material;
         const double E = law.youngs_modulus(), P = run.levels.back().applied_P_over_E * E;
         const double nu = (3 * law.bulk_modulus() - 2 * law.shear_modulus()) /
                           (2 * (3 * law.bulk_modulus() + law.shear_modulus()));

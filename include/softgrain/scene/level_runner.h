@@ -11,6 +11,11 @@
 
 namespace softgrain
 {
+  /// The forces of the integrator's loaded contacts as the granular stress takes them:
+  /// on the contact's body, from its other body or wall (other < 0), at its node.
+  std::vector<ContactForce>
+  contact_forces(const MoreauJeanIntegrator &integrator);
+
   /// The level loop shared by the contact scenes: a level's pressure is raised in
   /// stages of at most 'max_stage_ratio' x (a sudden jump throws the assembly
   /// dynamically and makes steps fail), and each stage is stepped until it is in
