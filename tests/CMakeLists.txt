@@ -28,7 +28,8 @@ softgrain_add_test_executable(verification_tests regression/test_verification.cc
                               regression/test_single_particle.cc
                               regression/test_isotropic_compression.cc
                               regression/test_rotation_stiffness.cc
-                              regression/test_kept_factorisation.cc)
+                              regression/test_kept_factorisation.cc
+                              regression/test_contact_patch.cc)
 gtest_discover_tests(verification_tests PROPERTIES LABELS "regression" DISCOVERY_TIMEOUT 60)
 
 # command-line behaviour: exit codes, messages, untouched output

@@ -1,7 +1,11 @@
 #include <softgrain/contact/broad_phase.h>
 #include <softgrain/contact/contact_detection.h>
+#include <softgrain/contact/mortar_coupling.h>
 
 #include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace softgrain
 {
@@ -48,8 +52,33 @@ namespace softgrain
           if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end())
             pairs.push_back(pair);
         }
+    // mortar: the finer boundary of a pair is the slave (its nodes carry the
+    // multipliers), the lower index on a tie; one pass, no master/slave bias to undo
+    std::vector<double> face_length(bodies.size(), 0);
+    if (settings.discretisation.mortar())
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        {
+          const BoundaryCurve &curve = *bodies[b].curve;
+          for (unsigned int a = 0; a < curve.n_nodes(); ++a)
+            face_length[b] += curve.weight(a) / curve.n_faces();
+        }
     for (const auto &[i, j] : pairs)
       {
+        if (settings.discretisation.mortar())
+          {
+            const bool         j_finer = face_length[j] < face_length[i] * (1 - 1e-9);
+            const unsigned int slave = j_finer ? j : i, master = j_finer ? i : j;
+            add_mortar_candidates(bodies,
+                                  slave,
+                                  master,
+                                  h,
+                                  reach,
+                                  boxes[master],
+                                  forced,
+                                  too_deep,
+                                  candidates);
+            continue;
+          }
         add_body_candidates(
             bodies, i, j, h, reach, boxes[j], forced, too_deep, candidates);
         if (settings.body_contact.two_passes)
@@ -86,12 +115,31 @@ namespace softgrain
     for (unsigned int b = 0; b < bodies.size(); ++b)
       for (unsigned int a = 0; a < bodies[b].position.size(); ++a)
         {
-          const Point<2>     &x = bodies[b].position[a];
-          const Tensor<1, 2> &v = bodies[b].velocity[a];
+          const bool          mortar = settings.discretisation.mortar();
+          const Point<2>     &x      = bodies[b].position[a];
+          const Tensor<1, 2> &v      = bodies[b].velocity[a];
           for (unsigned int w = 0; w < walls.size(); ++w)
             {
-              const double g    = walls[w].gap(x);
-              const double rate = walls[w].normal * v - walls[w].velocity;
+              // mortar: the point and velocity of the node's row, whose gap against
+              // the plane is the weighted gap int N_a g dS / w_a
+              double g = walls[w].gap(x), rate = walls[w].normal * v - walls[w].velocity;
+              MortarRow row;
+              if (mortar)
+                {
+                  row = mortar_wall_row(
+                      *bodies[b].curve, bodies[b].position, a, walls[w].normal);
+                  if (row.empty())
+                    continue;
+                  Point<2>     x_row;
+                  Tensor<1, 2> v_row;
+                  for (const auto &[node, coefficient] : row.slave)
+                    {
+                      x_row += coefficient * bodies[b].position[node];
+                      v_row += coefficient * bodies[b].velocity[node];
+                    }
+                  g    = walls[w].gap(x_row);
+                  rate = walls[w].normal * v_row - walls[w].velocity;
+                }
               if (g < wall_reach[w] + 2 * h * std::max(-rate, 0.0) ||
                   forced.count({b, a, static_cast<int>(w)}) > 0)
                 {
@@ -104,6 +152,13 @@ namespace softgrain
                   c.mu             = walls[w].friction;
                   c.n_terms        = 1;
                   c.terms[0]       = {b, a, 1.0};
+                  if (mortar)
+                    {
+                      c.contact.weight = row.weight;
+                      c.n_terms        = 0;
+                      for (const auto &[node, coefficient] : row.slave)
+                        c.terms[c.n_terms++] = {b, node, coefficient};
+                    }
                   candidates.push_back(c);
                 }
             }
@@ -204,6 +259,106 @@ namespace softgrain
         q.weights[0]                       = 1 - q.xi;
         q.weights[1]                       = q.xi;
         add(q, other_master, 2);
+      }
+  }
+
+  void
+  ContactDetection::add_mortar_candidates(const std::vector<BoundaryKinematics> &bodies,
+                                          const unsigned int                     i,
+                                          const unsigned int                     j,
+                                          const double                           h,
+                                          const double                           reach,
+                                          const dealii::BoundingBox<2>          &box_j,
+                                          const std::set<NodeAntagonist>        &forced,
+                                          double                                *too_deep,
+                                          std::vector<ContactCandidate> &candidates) const
+  {
+    const double                 alert  = settings.alert_distance;
+    const BoundaryCurve         &slave  = *bodies[i].curve;
+    const BoundaryCurve         &master = *bodies[j].curve;
+    const std::vector<Point<2>> &xs = bodies[i].position, &xm = bodies[j].position;
+    const double                 trusted =
+        std::max(alert, trusted_depth_fraction * settings.length_scale);
+    auto box = box_j;
+    box.extend(reach);
+    // the closest polygon segment of each slave node, computed when first needed: it
+    // says which master faces the node's faces may face
+    std::vector<char>                    projected(xs.size(), 0);
+    std::vector<BodyContact::Projection> projection(xs.size());
+    const auto project = [&](const unsigned int b) -> const BodyContact::Projection & {
+      if (!projected[b])
+        {
+          projection[b] = BodyContact::project_on_polygon(xs[b], xm);
+          projected[b]  = 1;
+        }
+      return projection[b];
+    };
+    for (unsigned int a = 0; a < xs.size(); ++a)
+      {
+        const bool must =
+            !forced.empty() && forced.count({i, a, -1 - static_cast<int>(j)}) > 0;
+        bool near = must;
+        for (const auto &[f, local] : slave.faces_of(a))
+          for (const unsigned int b : slave.face(f))
+            near = near || box.point_inside(xs[b]);
+        if (!near)
+          continue;
+        // the nearest polygon gap over the support of psi_a, and the master faces
+        // (with their neighbours) that its nodes face
+        double                    nearest = std::numeric_limits<double>::max();
+        std::vector<unsigned int> faces;
+        for (const auto &[f, local] : slave.faces_of(a))
+          for (const unsigned int b : slave.face(f))
+            {
+              const auto        &p    = project(b);
+              const unsigned int face = master.face_of_segment(p.segment);
+              nearest                 = std::min(nearest, p.gap);
+              for (const unsigned int g : {face + master.n_faces() - 1, face, face + 1})
+                faces.push_back(g % master.n_faces());
+            }
+        std::sort(faces.begin(), faces.end());
+        faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+        if (project(a).gap <= -trusted)
+          {
+            if (too_deep)
+              *too_deep = std::max(*too_deep, -project(a).gap);
+            continue;
+          }
+        if (!must && nearest >= reach)
+          continue;
+        const MortarRow row = mortar_row(slave, xs, a, master, xm, faces);
+        if (row.empty())
+          continue;
+        Tensor<1, 2> v_rel;
+        for (const auto &[b, coefficient] : row.slave)
+          v_rel += coefficient * bodies[i].velocity[b];
+        for (const auto &[b, coefficient] : row.master)
+          v_rel -= coefficient * bodies[j].velocity[b];
+        if (!must && row.gap >= alert + 2 * h * std::max(-(row.normal * v_rel), 0.0))
+          continue;
+        if (row.slave.size() + row.master.size() > ContactCandidate::max_terms)
+          throw std::runtime_error(
+              "mortar contact: the row of node " + std::to_string(a) + " of body " +
+              std::to_string(i) + " has " +
+              std::to_string(row.slave.size() + row.master.size()) +
+              " nodes, more than " + std::to_string(ContactCandidate::max_terms) +
+              " (a master mesh much finer than the slave's)");
+        ContactCandidate c;
+        c.contact.body    = i;
+        c.contact.node    = a;
+        c.contact.wall    = -1;
+        c.contact.other   = j;
+        c.contact.segment = 0; // one row per slave node and master body
+        c.contact.normal  = row.normal;
+        c.contact.weight  = row.weight;
+        c.mu              = settings.body_contact.friction;
+        c.n_terms         = 0;
+        for (const auto &[b, coefficient] : row.slave)
+          c.terms[c.n_terms++] = {i, b, coefficient};
+        for (const auto &[b, coefficient] : row.master)
+          c.terms[c.n_terms++] = {j, b, -coefficient};
+        c.gap0 = row.gap + h * (1 - settings.theta) * (row.normal * v_rel);
+        candidates.push_back(c);
       }
   }
 } // namespace softgrain

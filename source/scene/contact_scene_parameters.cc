@@ -11,6 +11,7 @@ namespace softgrain
     time_integration.parse(prm);
     time_steps.parse(prm);
     contact_solver.parse(prm);
+    contact_discretisation.parse(prm);
     walls.parse(prm);
     programme.parse(prm);
     equilibrium.parse(prm);

@@ -138,7 +138,8 @@ namespace softgrain
                                     common.time_integration,
                                     common.contact_solver,
                                     body_contact,
-                                    d);
+                                    d,
+                                    common.contact_discretisation);
     if (log)
       {
         std::size_t n_dofs = 0;

@@ -4,6 +4,7 @@
 #include <softgrain/base/thread_limit.h>
 #include <softgrain/body/finite_element_parameters.h>
 #include <softgrain/contact/body_contact.h>
+#include <softgrain/contact/contact_discretisation.h>
 #include <softgrain/contact/contact_solver.h>
 #include <softgrain/contact/rigid_wall.h>
 #include <softgrain/io/output_parameters.h>
@@ -59,6 +60,7 @@ namespace softgrain
       TimeStepController::Parameters::declare(prm);
       MoreauJeanParameters::declare(prm);
       ContactSolver::Parameters::declare(prm);
+      ContactDiscretisation::declare(prm);
       WallParameters::declare(prm);
       SingleParticleScene::Parameters::declare(prm);
       SampleParameters::declare(prm);

@@ -132,27 +132,96 @@ namespace softgrain
 
   namespace
   {
-    /// The contact half-width from the second moment of the nodal contact forces on
-    /// each plate (walls 2 and 3): a Hertz pressure has sum x^2 f / sum f = a^2 / 4.
+    /// Hertz's half-width for a plane-strain cylinder of radius R pressed by P per
+    /// unit length: a^2 = 4 P R / (pi E*), E* = E / (1 - nu^2)
     double
-    contact_half_width(const MoreauJeanIntegrator &integrator)
+    hertz_half_width_formula(const NeoHookeanPlaneStrain &law,
+                             const double                 P,
+                             const double                 R)
     {
-      double a_sqr = 0;
-      for (const unsigned int w : {2u, 3u})
+      const double E  = law.youngs_modulus();
+      const double nu = (3 * law.bulk_modulus() - 2 * law.shear_modulus()) /
+                        (2 * (3 * law.bulk_modulus() + law.shear_modulus()));
+      return std::sqrt(4 * P * R * (1 - nu * nu) / (M_PI * E));
+    }
+
+    /// The contact pressure on the bottom plate (wall 2) against Hertz's
+    /// p(x) = p0 sqrt(1 - x^2 / a^2), p0 = 2 P / (pi a): the relative L2 error over the
+    /// plate, and the profile at the nodes. The discrete pressure is the multiplier
+    /// field sum_a lambda_a N_a, lambda_a = r_a / (h w_a) per reference length (the
+    /// mortar multiplier; for node-to-segment, the nodal forces over their lumped
+    /// lengths), turned into a pressure per current length. @p half_width gets the
+    /// half-width of the discrete pressure by its second moment.
+    double
+    hertz_pressure_error(const MoreauJeanIntegrator         &integrator,
+                         const double                        P,
+                         const double                        a,
+                         std::vector<std::array<double, 3>> &profile,
+                         double                             &half_width)
+    {
+      const BoundaryCurve &curve = integrator.boundary_curve();
+      std::vector<double>  lambda(curve.n_nodes(), 0);
+      double               f = 0, fx = 0;
+      for (const auto &contact : integrator.contacts())
+        if (contact.wall == 2)
+          {
+            lambda[contact.node] =
+                contact.force(0) /
+                (contact.weight > 0 ? contact.weight : curve.weight(contact.node));
+            f += contact.force(0);
+            fx += contact.force(0) * integrator.node_position(contact.node)[0];
+          }
+      if (!(f > 0))
+        return 1;
+      const double centre = fx / f, p0 = 2 * P / (M_PI * a);
+      const auto   exact = [&](const double x) {
+        return p0 * std::sqrt(std::max(0.0, 1 - (x - centre) * (x - centre) / (a * a)));
+      };
+      std::vector<Point<2>> x(curve.n_nodes());
+      double                middle = 0; // the disk's mid-height: below it, wall 2's side
+      for (unsigned int n = 0; n < x.size(); ++n)
         {
-          double f = 0, fx = 0, fxx = 0;
-          for (const auto &contact : integrator.contacts())
-            if (contact.wall == static_cast<int>(w))
-              {
-                const double x = integrator.node_position(contact.node)[0];
-                f += contact.r(0);
-                fx += contact.r(0) * x;
-                fxx += contact.r(0) * x * x;
-              }
-          if (f > 0)
-            a_sqr += 0.5 * 4.0 * (fxx / f - (fx / f) * (fx / f));
+          x[n] = integrator.node_position(n);
+          middle += x[n][1] / x.size();
         }
-      return std::sqrt(a_sqr);
+      const auto near_plate = [&](const unsigned int n) {
+        return lambda[n] > 0 ||
+               (std::abs(x[n][0] - centre) < 1.5 * a && x[n][1] < middle);
+      };
+      // the pressure has a square-root edge: many points per face
+      const dealii::QGauss<1> gauss(16);
+      double                  error = 0, norm = 0, m0 = 0, m1 = 0, m2 = 0, N[8], dN[8];
+      for (unsigned int face = 0; face < curve.n_faces(); ++face)
+        {
+          const auto &nodes = curve.face(face);
+          if (std::none_of(nodes.begin(), nodes.end(), near_plate))
+            continue;
+          for (unsigned int q = 0; q < gauss.size(); ++q)
+            {
+              const double xi = gauss.point(q)[0];
+              curve.shape(xi, N, dN);
+              double p_h = 0;
+              for (unsigned int i = 0; i < nodes.size(); ++i)
+                p_h += lambda[nodes[i]] * N[i];
+              const Tensor<1, 2> t  = curve.tangent(face, xi, x);
+              const double       ds = t.norm() * gauss.weight(q);
+              p_h *= curve.reference_metric(face, xi) / t.norm();
+              const double x_q = curve.point(face, xi, x)[0];
+              const double p   = exact(x_q);
+              error += (p_h - p) * (p_h - p) * ds;
+              norm += p * p * ds;
+              m0 += p_h * ds;
+              m1 += p_h * x_q * ds;
+              m2 += p_h * x_q * x_q * ds;
+            }
+        }
+      for (unsigned int n = 0; n < x.size(); ++n)
+        if (near_plate(n))
+          profile.push_back({{x[n][0] - centre, lambda[n], exact(x[n][0])}});
+      std::sort(profile.begin(), profile.end());
+      // a Hertz pressure has int p x^2 / int p = a^2 / 4 about its centre
+      half_width = 2 * std::sqrt(std::max(0.0, m2 / m0 - (m1 / m0) * (m1 / m0)));
+      return std::sqrt(error / norm);
     }
   } // namespace
 
@@ -198,7 +267,8 @@ namespace softgrain
                                     common.material.density,
                                     common.time_integration,
                                     common.contact_solver,
-                                    d);
+                                    d,
+                                    common.contact_discretisation);
     const double         E      = law.youngs_modulus();
     const unsigned int   n_wall = 3; // rattler: fewer loaded contacts (frictionless)
     const auto           granular_now = [&]() {
@@ -257,9 +327,15 @@ namespace softgrain
       }
     if (particle.plates)
       {
-        result.hertz_half_width = contact_half_width(integrator);
-        result.approach         = d - walls.height();
-        result.contact_nodes    = integrator.contacts().size();
+        result.approach      = d - walls.height();
+        result.contact_nodes = integrator.contacts().size();
+        const double P       = programme.back() * E;
+        result.hertz_pressure_error =
+            hertz_pressure_error(integrator,
+                                 P,
+                                 hertz_half_width_formula(law, P, 0.5 * d),
+                                 result.hertz_profile,
+                                 result.hertz_half_width);
       }
     result.total_seconds = timer.wall_time();
     return result;
@@ -425,8 +501,8 @@ namespace softgrain
         const double E = law.youngs_modulus(), P = run.levels.back().applied_P_over_E * E;
         const double nu = (3 * law.bulk_modulus() - 2 * law.shear_modulus()) /
                           (2 * (3 * law.bulk_modulus() + law.shear_modulus()));
-        const double R = 0.5 * particle.diameter, E_star = E / (1 - nu * nu);
-        const double a_exact = std::sqrt(4 * P * R / (M_PI * E_star));
+        const double R       = 0.5 * particle.diameter;
+        const double a_exact = hertz_half_width_formula(law, P, R);
         const double delta_exact =
             2 * P * (1 - nu * nu) / (M_PI * E) * (2 * std::log(4 * R / a_exact) - 1);
         summary.set("hertz_half_width", run.hertz_half_width);
@@ -435,12 +511,23 @@ namespace softgrain
                     std::abs(run.hertz_half_width - a_exact) / a_exact);
         summary.set("hertz_a_over_R", run.hertz_half_width / R);
         summary.set("hertz_contact_nodes", static_cast<long>(run.contact_nodes));
+        summary.set("hertz_pressure_error", run.hertz_pressure_error);
         summary.set("approach", run.approach);
+        CsvTable profile({"x", "pressure", "hertz_pressure"});
+        for (const auto &row : run.hertz_profile)
+          {
+            profile.new_row();
+            profile.set("x", row[0]);
+            profile.set("pressure", row[1]);
+            profile.set("hertz_pressure", row[2]);
+          }
+        output.write_atomically("hertz_pressure.csv", profile.to_string());
         summary.set("approach_formula", delta_exact);
         summary.set("approach_error", std::abs(run.approach - delta_exact) / delta_exact);
         if (log)
           *log << "Hertz: a = " << run.hertz_half_width << " (exact " << a_exact
-               << "), approach = " << run.approach << " (formula " << delta_exact << "), "
+               << "), pressure L2 error " << run.hertz_pressure_error
+               << ", approach = " << run.approach << " (formula " << delta_exact << "), "
                << run.contact_nodes << " contact nodes" << std::endl;
       }
     summary.set("max_penetration_over_d", max_penetration);

@@ -1,9 +1,12 @@
 #include <softgrain/solver/integrated_body.h>
 
 #include <deal.II/base/timer.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace softgrain
 {
@@ -25,6 +28,35 @@ namespace softgrain
       if (area < 0)
         std::reverse(boundary.begin(), boundary.end());
       return boundary;
+    }
+
+    /// the indices of the boundary nodes that are mesh vertices
+    std::vector<unsigned int>
+    vertex_nodes(const DeformableBody<2>                            &body,
+                 const std::vector<DeformableBody<2>::BoundaryNode> &boundary)
+    {
+      std::vector<unsigned int> vertices;
+      const double              scale = GridTools::diameter(body.triangulation());
+      for (const auto &cell : body.triangulation().active_cell_iterators())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary())
+            for (unsigned int v = 0; v < 2; ++v)
+              {
+                unsigned int nearest = 0;
+                double       best    = std::numeric_limits<double>::max();
+                for (unsigned int a = 0; a < boundary.size(); ++a)
+                  {
+                    const double d =
+                        boundary[a].reference_position.distance(face->vertex(v));
+                    if (d < best)
+                      best = d, nearest = a;
+                  }
+                if (best < 1e-9 * scale)
+                  vertices.push_back(nearest);
+              }
+      std::sort(vertices.begin(), vertices.end());
+      vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+      return vertices;
     }
 
     /// assembles the consistent mass matrix into @p mass and returns M 1
@@ -54,6 +86,28 @@ namespace softgrain
       , internal_force(body.n_dofs())
   {
     tangent.reinit(body.sparsity_pattern());
+    std::vector<Point<2>> reference;
+    for (const auto &node : boundary_nodes)
+      reference.push_back(node.reference_position);
+    try
+      {
+        curve = BoundaryCurve(
+            body.finite_element().degree, reference, vertex_nodes(body, boundary_nodes));
+      }
+    catch (const std::exception &e)
+      {
+        no_curve = e.what();
+      }
+  }
+
+  const BoundaryCurve &
+  IntegratedBody::boundary_curve() const
+  {
+    if (!no_curve.empty())
+      throw std::runtime_error("mortar contact needs a boundary of one closed chain of "
+                               "faces: " +
+                               no_curve);
+    return curve;
   }
 
   Point<2>
@@ -83,6 +137,8 @@ namespace softgrain
         k.position.push_back(position(a));
         k.velocity.push_back(node_velocity(a));
       }
+    if (no_curve.empty())
+      k.curve = &curve;
     return k;
   }
 

@@ -14,13 +14,15 @@ namespace softgrain
     ContactDetection::Settings
     detection_settings(const MoreauJeanParameters    &parameters,
                        const BodyContact::Parameters &body_contact,
-                       const double                   length_scale)
+                       const double                   length_scale,
+                       const ContactDiscretisation   &discretisation)
     {
       ContactDetection::Settings s;
       s.theta          = parameters.theta;
       s.alert_distance = parameters.alert_distance * length_scale;
       s.length_scale   = length_scale;
       s.body_contact   = body_contact;
+      s.discretisation = discretisation;
       return s;
     }
 
@@ -36,16 +38,22 @@ namespace softgrain
       const Parameters                &parameters,
       const ContactSolver::Parameters &contact_solver_parameters,
       const BodyContact::Parameters   &body_contact_parameters,
-      const double                     length)
+      const double                     length,
+      const ContactDiscretisation     &discretisation)
       : walls(walls_)
       , settings(parameters)
-      , detection(detection_settings(parameters, body_contact_parameters, length))
+      , detection(detection_settings(
+            parameters, body_contact_parameters, length, discretisation))
       , contact_solver(contact_solver_parameters)
       , length_scale(length)
       , wall_force(walls_.size(), 0.0)
   {
     for (DeformableBody<2> *body : bodies_)
-      bodies.push_back(std::make_unique<IntegratedBody>(*body, density));
+      {
+        bodies.push_back(std::make_unique<IntegratedBody>(*body, density));
+        if (discretisation.mortar())
+          bodies.back()->boundary_curve(); // throws if the boundary has no faces
+      }
   }
 
   MoreauJeanIntegrator::MoreauJeanIntegrator(
@@ -54,14 +62,16 @@ namespace softgrain
       const double                     density,
       const Parameters                &parameters,
       const ContactSolver::Parameters &contact_solver_parameters,
-      const double                     length)
+      const double                     length,
+      const ContactDiscretisation     &discretisation)
       : MoreauJeanIntegrator(std::vector<DeformableBody<2> *>{&body},
                              walls_,
                              density,
                              parameters,
                              contact_solver_parameters,
                              BodyContact::Parameters(),
-                             length)
+                             length,
+                             discretisation)
   {
   }
 
@@ -379,8 +389,12 @@ namespace softgrain
         // the gap at the end of the step with the geometry of the detection
         if (contact.wall >= 0)
           {
-            contact.gap =
-                walls[contact.wall].gap(bodies[contact.body]->position(contact.node));
+            // the node, or (mortar) the average of its faces' nodes
+            Point<2> x;
+            for (unsigned int k = 0; k < cc.n_terms; ++k)
+              x += cc.terms[k].coefficient *
+                   bodies[cc.terms[k].body]->position(cc.terms[k].node);
+            contact.gap = walls[contact.wall].gap(x);
             wall_force[contact.wall] += contact.force(0);
           }
         else

@@ -138,3 +138,41 @@ TEST(Hertz, HalfWidthAndApproachBetweenTwoPlates)
   EXPECT_NEAR(result.approach, delta, 0.10 * delta);
   EXPECT_GE(result.contact_nodes, 20u); // a is resolved by many nodes, not one or two
 }
+
+TEST(Hertz, MortarPressureProfileConvergesToHertz)
+{
+  // prm/hertz_contact.prm at a/R = 0.05 (strains ~3 %, where the small-strain Hertz
+  // solution holds to ~1 %), Q2, 3 global refinements and 2 or 3 local ones within
+  // 0.4 d, 0.2 d (and 0.1 d) of the contacts, so that the last level covers 1.5 a:
+  // the relative L2 error of the mortar multiplier against p0 sqrt(1 - x^2 / a^2)
+  // falls with the contact mesh size (its edge is a square root: ~h^1), and a is met
+  // within 1 % (the node-to-segment figures are in doc/verification.md)
+  std::filesystem::current_path(SOFTGRAIN_SOURCE_DIR);
+  const double P = 0.0021576, R = 1.0, nu = 0.3, E = 1.0;
+  const double a = std::sqrt(4 * P * R * (1 - nu * nu) / (M_PI * E));
+  ASSERT_NEAR(a / R, 0.05, 1e-4);
+  std::vector<double> errors;
+  for (const unsigned int local : {2u, 3u})
+    {
+      dealii::ParameterHandler prm;
+      scenes::declare_parameters(prm);
+      prm.parse_input("prm/hertz_contact.prm", "", false, false);
+      prm.parse_input_from_string(
+          set("Pressure programme", "Levels", "0.0021576") +
+          set("Single particle", "Contact refinements", std::to_string(local)) +
+          set("Single particle", "Contact refinement radius", "0.4") +
+          set("Contact discretisation", "Method", "mortar"));
+      SingleParticleScene scene(prm, nullptr);
+      const auto          result = scene.run_case(2, 3);
+      std::cout << "local refinements " << local << ": a = " << result.hertz_half_width
+                << " (Hertz " << a << "), pressure L2 error "
+                << result.hertz_pressure_error << std::endl;
+      errors.push_back(result.hertz_pressure_error);
+      if (local == 3)
+        {
+          EXPECT_NEAR(result.hertz_half_width, a, 0.01 * a);
+        }
+    }
+  EXPECT_LT(errors[1], 0.6 * errors[0]);
+  EXPECT_LT(errors[1], 0.1);
+}

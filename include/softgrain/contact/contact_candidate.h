@@ -29,6 +29,9 @@ namespace softgrain
     /// stresses (the caller's next h may differ from the last step's)
     Eigen::Vector2d force = Eigen::Vector2d::Zero();
     double          gap   = 0; ///< at the end of the step [m]
+    /// mortar: the reference length w_a of the node's row, so that force / weight is
+    /// the nominal traction [m]; node to segment: 0
+    double weight = 0;
   };
 
   /// One term of a contact's H: the velocity of boundary node (body, node) times
@@ -43,9 +46,10 @@ namespace softgrain
   /// and the nodes whose velocities make its relative velocity.
   struct ContactCandidate
   {
-    /// the node, then up to four master nodes (the two ends of a segment, or the four
-    /// vertices of a Catmull-Rom span)
-    static constexpr unsigned int max_terms = 5;
+    /// node to segment: the node, then up to four master nodes (the two ends of a
+    /// segment, or the four vertices of a Catmull-Rom span); mortar: the 2k + 1 slave
+    /// nodes of a node's faces and the master nodes of the faces they face
+    static constexpr unsigned int max_terms = 24;
 
     Contact     contact;
     double      gap0    = 0; ///< g + h (1 - theta) dg/dt at the start: the gap offset [m]

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <softgrain/contact/body_contact.h>
+#include <softgrain/contact/boundary_curve.h>
 #include <softgrain/contact/contact_candidate.h>
+#include <softgrain/contact/contact_discretisation.h>
 #include <softgrain/contact/rigid_wall.h>
 
 #include <deal.II/base/bounding_box.h>
@@ -17,6 +19,8 @@ namespace softgrain
   {
     std::vector<Point<2>>     position;
     std::vector<Tensor<1, 2>> velocity;
+    /// its faces (for the mortar discretisation)
+    const BoundaryCurve *curve = nullptr;
   };
 
   /// Finds the contact candidates of a step of length h: node-to-wall pairs, and
@@ -34,6 +38,7 @@ namespace softgrain
       double                  alert_distance = 0; ///< [m]
       double                  length_scale   = 1; ///< the body size d [m]
       BodyContact::Parameters body_contact;
+      ContactDiscretisation   discretisation;
     };
 
     /// A node deeper than this fraction of the body size inside another body's
@@ -76,6 +81,18 @@ namespace softgrain
                         const std::set<NodeAntagonist>        &forced,
                         double                                *too_deep,
                         std::vector<ContactCandidate>         &candidates) const;
+
+    /// mortar: the slave nodes of body @p i against the curve of body @p j
+    void
+    add_mortar_candidates(const std::vector<BoundaryKinematics> &bodies,
+                          unsigned int                           i,
+                          unsigned int                           j,
+                          double                                 h,
+                          double                                 reach,
+                          const dealii::BoundingBox<2>          &box_j,
+                          const std::set<NodeAntagonist>        &forced,
+                          double                                *too_deep,
+                          std::vector<ContactCandidate>         &candidates) const;
 
     Settings settings;
   };

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <softgrain/body/finite_element_parameters.h>
+#include <softgrain/contact/contact_discretisation.h>
 #include <softgrain/contact/contact_solver.h>
 #include <softgrain/contact/rigid_wall.h>
 #include <softgrain/io/output_parameters.h>
@@ -26,6 +27,7 @@ namespace softgrain
     MoreauJeanParameters              time_integration;
     TimeStepController::Parameters    time_steps;
     ContactSolver::Parameters         contact_solver;
+    ContactDiscretisation             contact_discretisation;
     WallParameters                    walls;
     PressureProgramme                 programme;
     EquilibriumCriterion              equilibrium;

@@ -8,6 +8,7 @@
 #include <softgrain/scene/refinement_study.h>
 #include <softgrain/scene/scene.h>
 
+#include <array>
 #include <iosfwd>
 #include <memory>
 #include <vector>
@@ -63,6 +64,10 @@ namespace softgrain
       double                   phi_0 = 0, total_seconds = 0;
       double                   hertz_half_width = 0, approach = 0; ///< plates only
       std::size_t              contact_nodes = 0;
+      /// plates: the relative L2 error of the contact pressure on the bottom plate
+      /// against Hertz's p0 sqrt(1 - x^2 / a^2), and the profile (x, p_h, p)
+      double                             hertz_pressure_error = 0;
+      std::vector<std::array<double, 3>> hertz_profile;
     };
 
     /// Parses and checks everything (throws InputError); touches no file.

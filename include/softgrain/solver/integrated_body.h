@@ -46,6 +46,9 @@ namespace softgrain
     /// every boundary node's position and velocity
     BoundaryKinematics
     kinematics() const;
+    /// the boundary as its chain of Q_k faces; throws if it is not one closed chain
+    const BoundaryCurve &
+    boundary_curve() const;
 
     /// the velocity of the last accepted step, one entry per DoF [m/s]
     Vector<double> &
@@ -150,14 +153,18 @@ namespace softgrain
 
     DeformableBody<2>                           *deformable;
     std::vector<DeformableBody<2>::BoundaryNode> boundary_nodes;
-    SparseMatrix<double>                         tangent, mass;
-    Vector<double>                               lumped_mass;
-    RigidMotion                                  rigid;
-    BodyIterationMatrix                          iteration_matrix;
-    TangentReuse                                 reuse;
-    ComplianceCache                              compliance;
-    Vector<double>                               accepted_velocity, previous_force;
-    Vector<double> internal_force; ///< raw f_int at the iterate (rotation term)
+    /// the faces through boundary_nodes (empty if the boundary is not one closed
+    /// chain of faces: then the mortar discretisation says so)
+    BoundaryCurve        curve;
+    std::string          no_curve;
+    SparseMatrix<double> tangent, mass;
+    Vector<double>       lumped_mass;
+    RigidMotion          rigid;
+    BodyIterationMatrix  iteration_matrix;
+    TangentReuse         reuse;
+    ComplianceCache      compliance;
+    Vector<double>       accepted_velocity, previous_force;
+    Vector<double>       internal_force; ///< raw f_int at the iterate (rotation term)
     // the current attempt
     Vector<double>  u0, v0, cells0, f0, v, dv_free;
     Eigen::MatrixXd compliance_columns; ///< A^-1 e for both DoFs of each contact node

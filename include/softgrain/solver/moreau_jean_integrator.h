@@ -52,14 +52,16 @@ namespace softgrain
                          const Parameters                &parameters,
                          const ContactSolver::Parameters &contact_solver_parameters,
                          const BodyContact::Parameters   &body_contact_parameters,
-                         double                           length_scale);
+                         double                           length_scale,
+                         const ContactDiscretisation     &discretisation = {});
     /// One body among walls (no body-body detection is built).
     MoreauJeanIntegrator(DeformableBody<2>               &body,
                          std::vector<RigidWall>          &walls,
                          double                           density,
                          const Parameters                &parameters,
                          const ContactSolver::Parameters &contact_solver_parameters,
-                         double                           length_scale);
+                         double                           length_scale,
+                         const ContactDiscretisation     &discretisation = {});
     ~MoreauJeanIntegrator();
 
     /// One step of length @p h. On failure (J <= 0, Newton or the contact solver not
@@ -95,6 +97,12 @@ namespace softgrain
     nodes(unsigned int body = 0) const
     {
       return bodies[body]->boundary();
+    }
+    /// The boundary of body @p b as its chain of faces (throws if it has none).
+    const BoundaryCurve &
+    boundary_curve(unsigned int b = 0) const
+    {
+      return bodies[b]->boundary_curve();
     }
     /// Current position of boundary node @p a of body @p b.
     Point<2>

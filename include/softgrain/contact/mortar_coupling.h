@@ -1,0 +1,63 @@
+#pragma once
+
+#include <softgrain/contact/boundary_curve.h>
+
+#include <utility>
+#include <vector>
+
+namespace softgrain
+{
+  /// The mortar (segment-to-segment) constraint of one slave node a against the
+  /// curved boundary of another body: with the multiplier shape function psi_a = N_a
+  /// on the slave faces of node a and the closest point x_m(X) of the master curve
+  /// to each slave point x_s(X),
+  ///   g_a = int psi_a n_a . (x_s - x_m) dS / w_a,   w_a = int psi_a dS,
+  ///       = n_a . (sum_b D_ab x_b - sum_c M_ac x_c) / w_a,
+  /// D_ab = int psi_a N_b dS (slave), M_ac = int psi_a N_c(x_m) dS (master), and
+  /// n_a = int psi_a n_m dS normalised, the averaged master normal; the integrals run
+  /// over the points of the slave faces that face the master (facing_cosine). The
+  /// integrals are split where the closest master face changes (the projections of the
+  /// master vertices on the slave face), so that on a straight interface each piece is a
+  /// polynomial that Gauss integrates exactly: a uniform pressure passes a
+  /// non-matching interface to round-off (the contact patch test).
+  struct MortarRow
+  {
+    /// A slave point takes part where its normal and the master's at its closest
+    /// point are more than 120 degrees apart (n_s . n_m < -1/2): facing surfaces.
+    static constexpr double facing_cosine = 0.5;
+
+    Tensor<1, 2>                                 normal; ///< from the master to the slave
+    std::vector<std::pair<unsigned int, double>> slave;  ///< D_ab / w_a, sum 1
+    std::vector<std::pair<unsigned int, double>> master; ///< M_ac / w_a, sum 1
+    double                                       gap = 0; ///< g_a [m]
+    double weight = 0; ///< w_a over the facing part [m]: r / (h w_a) is the traction
+
+    /// whether no point of the node's faces faces the master (then it has no row)
+    bool
+    empty() const
+    {
+      return slave.empty();
+    }
+  };
+
+  /// The row of node @p a against a wall of inward normal @p wall_normal: sum_b D_ab
+  /// x_b / w_a over the node's faces that face the wall (chord normal . wall normal <
+  /// -facing_cosine), whose gap against the plane is the weighted gap (exact: the
+  /// gap is linear in x). Only the slave side and the weight are set.
+  MortarRow
+  mortar_wall_row(const BoundaryCurve         &curve,
+                  const std::vector<Point<2>> &x,
+                  unsigned int                 a,
+                  const Tensor<1, 2>          &wall_normal);
+
+  /// The row of slave node @p a of @p slave (positions @p xs) against the faces
+  /// @p master_faces of @p master (positions @p xm): the faces its closest points may
+  /// lie on.
+  MortarRow
+  mortar_row(const BoundaryCurve             &slave,
+             const std::vector<Point<2>>     &xs,
+             unsigned int                     a,
+             const BoundaryCurve             &master,
+             const std::vector<Point<2>>     &xm,
+             const std::vector<unsigned int> &master_faces);
+} // namespace softgrain
