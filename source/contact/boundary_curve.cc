@@ -13,8 +13,10 @@ namespace softgrain
 {
   BoundaryCurve::BoundaryCurve(const unsigned int               degree,
                                const std::vector<Point<2>>     &reference,
-                               const std::vector<unsigned int> &vertex_nodes)
+                               const std::vector<unsigned int> &vertex_nodes,
+                               const bool                       linear_multipliers)
       : k(degree)
+      , linear(linear_multipliers)
       , reference_positions(reference)
   {
     const unsigned int n = reference.size();
@@ -27,6 +29,9 @@ namespace softgrain
     const dealii::QGaussLobatto<1> support(k + 1);
     std::vector<dealii::Point<1>>  points = support.get_points();
     basis = dealii::Polynomials::generate_complete_Lagrange_basis(points);
+    for (const auto &p : points)
+      support_points.push_back(p[0]);
+    breaks = linear ? support_points : std::vector<double>{0.0, 1.0};
 
     std::vector<unsigned int> vertices = vertex_nodes;
     std::sort(vertices.begin(), vertices.end());
@@ -59,26 +64,29 @@ namespace softgrain
         q_weights.push_back(gauss.weight(q));
       }
 
-    // D^f and w^f per face, w_a = int N_a dS, on the reference boundary
+    // D^f and w^f per face, w_a = int psi_a dS, on the reference boundary, piece by
+    // piece between the multiplier's kinks
     weights.assign(n, 0);
-    std::vector<double> N(k + 1), dN(k + 1);
+    double N[8], dN[8], psi[8];
     face_masses.assign(faces.size(), std::vector<double>((k + 1) * (k + 1), 0));
     face_weight.assign(faces.size(), std::vector<double>(k + 1, 0));
     for (unsigned int f = 0; f < faces.size(); ++f)
-      for (unsigned int q = 0; q < q_points.size(); ++q)
-        {
-          shape(q_points[q], N.data(), dN.data());
-          const double dS = q_weights[q] * reference_metric(f, q_points[q]);
-          for (unsigned int i = 0; i <= k; ++i)
-            {
-              weights[faces[f][i]] += N[i] * dS;
-              face_weight[f][i] += N[i] * dS;
-              for (unsigned int j = 0; j <= k; ++j)
-                {
-                  face_masses[f][i * (k + 1) + j] += N[i] * N[j] * dS;
-                }
-            }
-        }
+      for (unsigned int piece = 0; piece + 1 < breaks.size(); ++piece)
+        for (unsigned int q = 0; q < q_points.size(); ++q)
+          {
+            const double length = breaks[piece + 1] - breaks[piece];
+            const double xi     = breaks[piece] + length * q_points[q];
+            shape(xi, N, dN);
+            multiplier(xi, psi);
+            const double dS = length * q_weights[q] * reference_metric(f, xi);
+            for (unsigned int i = 0; i <= k; ++i)
+              {
+                weights[faces[f][i]] += psi[i] * dS;
+                face_weight[f][i] += psi[i] * dS;
+                for (unsigned int j = 0; j <= k; ++j)
+                  face_masses[f][i * (k + 1) + j] += psi[i] * N[j] * dS;
+              }
+          }
     for (unsigned int a = 0; a < n; ++a)
       if (!(weights[a] > 0))
         throw std::runtime_error("boundary curve: node " + std::to_string(a) +
@@ -98,6 +106,26 @@ namespace softgrain
         if (d2N)
           d2N[i] = values[2];
       }
+  }
+
+  void
+  BoundaryCurve::multiplier(const double xi, double *psi) const
+  {
+    if (!linear)
+      {
+        shape(xi, psi, nullptr);
+        return;
+      }
+    // the hats of the face's support points
+    for (unsigned int i = 0; i <= k; ++i)
+      psi[i] = 0;
+    unsigned int i = 0;
+    while (i + 1 < k && xi > support_points[i + 1])
+      ++i;
+    const double t =
+        (xi - support_points[i]) / (support_points[i + 1] - support_points[i]);
+    psi[i]     = 1 - t;
+    psi[i + 1] = t;
   }
 
   Point<2>

@@ -45,11 +45,11 @@ namespace softgrain
     std::map<unsigned int, double> D, M;
     Tensor<1, 2>                   normal_sum;
     double                         w = 0;
-    double                         N[8], dN[8], Nm[8];
+    double                         N[8], dN[8], Nm[8], psi_s[8];
     for (const auto &[f, local] : slave.faces_of(a))
       {
         // the pieces of [0, 1] on which the closest master face does not change
-        std::vector<double> breaks{0.0, 1.0};
+        std::vector<double> breaks = slave.multiplier_breaks();
         for (const unsigned int g : master_faces)
           for (const unsigned int end : {0u, km})
             {
@@ -67,6 +67,7 @@ namespace softgrain
               {
                 const double xi = breaks[piece] + length * slave.quadrature_points()[q];
                 slave.shape(xi, N, dN);
+                slave.multiplier(xi, psi_s);
                 const double dS = length * slave.quadrature_weights()[q] *
                                   slave.reference_metric(f, xi);
                 Point<2> x;
@@ -88,7 +89,7 @@ namespace softgrain
                 if (slave.normal(f, xi, xs) * n_m > -MortarRow::facing_cosine)
                   continue;
                 master.shape(eta, Nm, nullptr);
-                const double psi = N[local] * dS;
+                const double psi = psi_s[local] * dS;
                 for (unsigned int i = 0; i <= ks; ++i)
                   D[slave.face(f)[i]] += psi * N[i];
                 for (unsigned int i = 0; i <= km; ++i)

@@ -190,7 +190,7 @@ namespace softgrain
       };
       // the pressure has a square-root edge: many points per face
       const dealii::QGauss<1> gauss(16);
-      double                  error = 0, norm = 0, m0 = 0, m1 = 0, m2 = 0, N[8], dN[8];
+      double                  error = 0, norm = 0, m0 = 0, m1 = 0, m2 = 0, N[8];
       for (unsigned int face = 0; face < curve.n_faces(); ++face)
         {
           const auto &nodes = curve.face(face);
@@ -199,7 +199,7 @@ namespace softgrain
           for (unsigned int q = 0; q < gauss.size(); ++q)
             {
               const double xi = gauss.point(q)[0];
-              curve.shape(xi, N, dN);
+              curve.multiplier(xi, N);
               double p_h = 0;
               for (unsigned int i = 0; i < nodes.size(); ++i)
                 p_h += lambda[nodes[i]] * N[i];

@@ -73,7 +73,9 @@ namespace softgrain
     }
   } // namespace
 
-  IntegratedBody::IntegratedBody(DeformableBody<2> &body, const double density)
+  IntegratedBody::IntegratedBody(DeformableBody<2> &body,
+                                 const double       density,
+                                 const bool         linear_multipliers)
       : deformable(&body)
       , boundary_nodes(counter_clockwise_boundary(body))
       // mass is constructed before lumped_mass (declaration order) and filled here
@@ -91,8 +93,10 @@ namespace softgrain
       reference.push_back(node.reference_position);
     try
       {
-        curve = BoundaryCurve(
-            body.finite_element().degree, reference, vertex_nodes(body, boundary_nodes));
+        curve = BoundaryCurve(body.finite_element().degree,
+                              reference,
+                              vertex_nodes(body, boundary_nodes),
+                              linear_multipliers);
       }
     catch (const std::exception &e)
       {

@@ -50,7 +50,8 @@ namespace softgrain
   {
     for (DeformableBody<2> *body : bodies_)
       {
-        bodies.push_back(std::make_unique<IntegratedBody>(*body, density));
+        bodies.push_back(std::make_unique<IntegratedBody>(
+            *body, density, discretisation.linear_multipliers));
         if (discretisation.mortar())
           bodies.back()->boundary_curve(); // throws if the boundary has no faces
       }

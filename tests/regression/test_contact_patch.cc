@@ -72,7 +72,8 @@ namespace
   PatchResult
   run_patch(const unsigned int                  degree,
             const ContactDiscretisation::Method method,
-            const bool                          two_passes)
+            const bool                          two_passes,
+            const bool                          linear_multipliers = false)
   {
     FiniteElementParameters fe;
     fe.formulation        = Formulation::displacement;
@@ -112,7 +113,8 @@ namespace
     solver.tolerance      = 1e-14;
     solver.regularisation = 0;
     ContactDiscretisation discretisation;
-    discretisation.method = method;
+    discretisation.method             = method;
+    discretisation.linear_multipliers = linear_multipliers;
     MoreauJeanIntegrator integrator(
         {&lower, &upper}, walls, 1.0, parameters, solver, contact, 1.0, discretisation);
 
@@ -160,19 +162,24 @@ namespace
 
 TEST(ContactPatch, MortarPassesUniformPressureAcrossNonMatchingInterface)
 {
-  for (const unsigned int k : {1u, 2u, 3u})
-    {
-      const PatchResult r = run_patch(k, ContactDiscretisation::Method::mortar, false);
-      std::cout << "mortar, Q" << k << ": traction spread " << r.multiplier_spread
-                << ", largest distance from an affine map " << r.affine_residual
-                << ", F_xx - 1 = " << r.stretch - 1 << std::endl;
-      ASSERT_TRUE(r.converged);
-      // round-off amplified by the conditioning of the standard-multiplier
-      // Delassus matrix (Q1: 1e-13; Q2, Q3: ~1e-8)
-      EXPECT_LT(r.multiplier_spread, 1e-7);
-      EXPECT_LT(r.affine_residual, 1e-10);
-      EXPECT_GT(r.stretch - 1, 1e-3); // the blocks did spread sideways (nu = 0.3)
-    }
+  for (const bool linear : {false, true})
+    for (const unsigned int k : {1u, 2u, 3u})
+      {
+        if (linear && k == 1)
+          continue; // the same multipliers
+        const PatchResult r =
+            run_patch(k, ContactDiscretisation::Method::mortar, false, linear);
+        std::cout << "mortar, " << (linear ? "linear" : "standard") << " multipliers, Q"
+                  << k << ": traction spread " << r.multiplier_spread
+                  << ", largest distance from an affine map " << r.affine_residual
+                  << ", F_xx - 1 = " << r.stretch - 1 << std::endl;
+        ASSERT_TRUE(r.converged);
+        // round-off amplified by the conditioning of the Delassus matrix (Q1: 1e-13;
+        // Q2, Q3: ~1e-8)
+        EXPECT_LT(r.multiplier_spread, 1e-7);
+        EXPECT_LT(r.affine_residual, 1e-10);
+        EXPECT_GT(r.stretch - 1, 1e-3); // the blocks did spread sideways (nu = 0.3)
+      }
 }
 
 TEST(ContactPatch, NodeToSegmentFailsIt)

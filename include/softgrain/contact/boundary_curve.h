@@ -26,10 +26,13 @@ namespace softgrain
 
     /// @p reference: the reference positions of the boundary nodes, counter-clockwise;
     /// @p vertex_nodes: which of them are mesh vertices (consecutive vertices must be
-    /// @p degree nodes apart). Throws if they are not.
+    /// @p degree nodes apart). Throws if they are not. @p linear_multipliers: the
+    /// multiplier of a node is the hat over the polygon segments next to it
+    /// (piecewise linear between the faces' support points) instead of N_a.
     BoundaryCurve(unsigned int                     degree,
                   const std::vector<Point<2>>     &reference,
-                  const std::vector<unsigned int> &vertex_nodes);
+                  const std::vector<unsigned int> &vertex_nodes,
+                  bool                             linear_multipliers = false);
 
     unsigned int
     degree() const
@@ -69,6 +72,16 @@ namespace softgrain
     /// N_0..N_k and their first and second derivatives at @p xi
     void
     shape(double xi, double *N, double *dN, double *d2N = nullptr) const;
+    /// psi_0..psi_k at @p xi: the multipliers of the face's nodes (N_i, or the hats)
+    void
+    multiplier(double xi, double *psi) const;
+    /// where the multipliers have kinks on [0, 1] (the ends; for hats, every support
+    /// point): the mortar integrals are split there
+    const std::vector<double> &
+    multiplier_breaks() const
+    {
+      return breaks;
+    }
     /// x(xi) on face @p f with the node positions @p x
     Point<2>
     point(unsigned int f, double xi, const std::vector<Point<2>> &x) const;
@@ -90,15 +103,15 @@ namespace softgrain
                   const Point<2>              &p,
                   const std::vector<Point<2>> &x) const;
 
-    /// w_a = int N_a dS over the faces of node a (> 0: the Gauss-Lobatto basis
-    /// integrates to the Gauss-Lobatto weights)
+    /// w_a = int psi_a dS over the faces of node a (> 0: the Gauss-Lobatto basis
+    /// integrates to the Gauss-Lobatto weights, a hat to half its base)
     double
     weight(unsigned int a) const
     {
       return weights[a];
     }
-    /// D^f_ij = int_f N_i N_j dS, row-major (k + 1) x (k + 1), and w^f_i = int_f N_i dS:
-    /// the pieces of the rows of the faces that face a wall
+    /// D^f_ij = int_f psi_i N_j dS, row-major (k + 1) x (k + 1), and w^f_i = int_f psi_i
+    /// dS: the pieces of the rows of the faces that face a wall
     const std::vector<double> &
     face_mass(unsigned int f) const
     {
@@ -123,10 +136,12 @@ namespace softgrain
     }
 
   private:
-    unsigned int                                                    k = 1;
-    std::vector<dealii::Polynomials::Polynomial<double>>            basis;
-    std::vector<Point<2>>                                           reference_positions;
-    std::vector<std::vector<unsigned int>>                          faces;
+    unsigned int                                         k      = 1;
+    bool                                                 linear = false;
+    std::vector<double>                                  support_points, breaks;
+    std::vector<dealii::Polynomials::Polynomial<double>> basis;
+    std::vector<Point<2>>                                reference_positions;
+    std::vector<std::vector<unsigned int>>               faces;
     std::vector<std::vector<std::pair<unsigned int, unsigned int>>> node_faces;
     std::vector<unsigned int>                                       segment_face;
     std::vector<double>                                             weights;

@@ -18,6 +18,9 @@ namespace softgrain
       mortar
     };
     Method method = Method::node_to_segment;
+    /// mortar, k >= 2: hats over the segments between a node and its neighbours
+    /// instead of the node's shape function (local rows, positive D)
+    bool linear_multipliers = false;
 
     bool
     mortar() const

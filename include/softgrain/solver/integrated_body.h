@@ -25,7 +25,10 @@ namespace softgrain
   class IntegratedBody
   {
   public:
-    IntegratedBody(DeformableBody<2> &body, double density);
+    /// @p linear_multipliers: the mortar multipliers of its boundary curve
+    IntegratedBody(DeformableBody<2> &body,
+                   double             density,
+                   bool               linear_multipliers = false);
 
     DeformableBody<2> &
     body()
