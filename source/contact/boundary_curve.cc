@@ -88,6 +88,8 @@ namespace softgrain
               }
           }
     for (unsigned int a = 0; a < n; ++a)
+      mean_face = mean_face + weights[a] / faces.size();
+    for (unsigned int a = 0; a < n; ++a)
       if (!(weights[a] > 0))
         throw std::runtime_error("boundary curve: node " + std::to_string(a) +
                                  " has the weight " + std::to_string(weights[a]));
@@ -96,10 +98,11 @@ namespace softgrain
   void
   BoundaryCurve::shape(const double xi, double *N, double *dN, double *d2N) const
   {
-    std::vector<double> values(3);
+    // no allocation: this runs for every quadrature point and closest-point iterate
+    double values[3];
     for (unsigned int i = 0; i <= k; ++i)
       {
-        basis[i].value(xi, values);
+        basis[i].value(xi, 2, values);
         N[i] = values[0];
         if (dN)
           dN[i] = values[1];

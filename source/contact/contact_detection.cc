@@ -54,19 +54,12 @@ namespace softgrain
         }
     // mortar: the finer boundary of a pair is the slave (its nodes carry the
     // multipliers), the lower index on a tie; one pass, no master/slave bias to undo
-    std::vector<double> face_length(bodies.size(), 0);
-    if (settings.discretisation.mortar())
-      for (unsigned int b = 0; b < bodies.size(); ++b)
-        {
-          const BoundaryCurve &curve = *bodies[b].curve;
-          for (unsigned int a = 0; a < curve.n_nodes(); ++a)
-            face_length[b] += curve.weight(a) / curve.n_faces();
-        }
     for (const auto &[i, j] : pairs)
       {
         if (settings.discretisation.mortar())
           {
-            const bool         j_finer = face_length[j] < face_length[i] * (1 - 1e-9);
+            const bool j_finer = bodies[j].curve->mean_face_length() <
+                                 bodies[i].curve->mean_face_length() * (1 - 1e-9);
             const unsigned int slave = j_finer ? j : i, master = j_finer ? i : j;
             add_mortar_candidates(bodies,
                                   slave,

@@ -2,19 +2,46 @@
 
 #include <algorithm>
 #include <limits>
-#include <map>
 
 namespace softgrain
 {
+  namespace
+  {
+    using Terms = std::vector<std::pair<unsigned int, double>>;
+
+    /// adds @p value to the entry of @p node (a row has a few dozen at most: a short
+    /// list, not a map, on the detection's path)
+    void
+    add_to(Terms &terms, const unsigned int node, const double value)
+    {
+      for (auto &term : terms)
+        if (term.first == node)
+          {
+            term.second += value;
+            return;
+          }
+      terms.emplace_back(node, value);
+    }
+
+    /// the entries by node, as the rows list them
+    void
+    sort_by_node(Terms &terms)
+    {
+      std::sort(terms.begin(), terms.end(), [](const auto &a, const auto &b) {
+        return a.first < b.first;
+      });
+    }
+  } // namespace
+
   MortarRow
   mortar_wall_row(const BoundaryCurve         &curve,
                   const std::vector<Point<2>> &x,
                   const unsigned int           a,
                   const Tensor<1, 2>          &wall_normal)
   {
-    const unsigned int             k = curve.degree();
-    std::map<unsigned int, double> D;
-    double                         w = 0;
+    const unsigned int k = curve.degree();
+    Terms              D;
+    double             w = 0;
     for (const auto &[f, local] : curve.faces_of(a))
       {
         const Tensor<1, 2> chord = x[curve.face(f)[k]] - x[curve.face(f)[0]];
@@ -23,8 +50,9 @@ namespace softgrain
           continue;
         w += curve.face_weights(f)[local];
         for (unsigned int j = 0; j <= k; ++j)
-          D[curve.face(f)[j]] += curve.face_mass(f)[local * (k + 1) + j];
+          add_to(D, curve.face(f)[j], curve.face_mass(f)[local * (k + 1) + j]);
       }
+    sort_by_node(D);
     MortarRow row;
     row.weight = w;
     if (w > 0)
@@ -41,11 +69,11 @@ namespace softgrain
              const std::vector<Point<2>>     &xm,
              const std::vector<unsigned int> &master_faces)
   {
-    const unsigned int             ks = slave.degree(), km = master.degree();
-    std::map<unsigned int, double> D, M;
-    Tensor<1, 2>                   normal_sum;
-    double                         w = 0;
-    double                         N[8], dN[8], Nm[8], psi_s[8];
+    const unsigned int ks = slave.degree(), km = master.degree();
+    Terms              D, M;
+    Tensor<1, 2>       normal_sum;
+    double             w = 0;
+    double             N[8], dN[8], Nm[8], psi_s[8];
     for (const auto &[f, local] : slave.faces_of(a))
       {
         // the pieces of [0, 1] on which the closest master face does not change
@@ -91,14 +119,16 @@ namespace softgrain
                 master.shape(eta, Nm, nullptr);
                 const double psi = psi_s[local] * dS;
                 for (unsigned int i = 0; i <= ks; ++i)
-                  D[slave.face(f)[i]] += psi * N[i];
+                  add_to(D, slave.face(f)[i], psi * N[i]);
                 for (unsigned int i = 0; i <= km; ++i)
-                  M[master.face(face)[i]] += psi * Nm[i];
+                  add_to(M, master.face(face)[i], psi * Nm[i]);
                 normal_sum += psi * n_m;
                 w += psi;
               }
           }
       }
+    sort_by_node(D);
+    sort_by_node(M);
     MortarRow row;
     if (!(w > 0) || normal_sum.norm() == 0)
       return row; // no facing point: no row

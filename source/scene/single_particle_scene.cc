@@ -1,5 +1,6 @@
 #include <softgrain/analysis/bulk_modulus_models.h>
 #include <softgrain/analysis/granular_stress.h>
+#include <softgrain/analysis/hertz_pressure.h>
 #include <softgrain/analysis/single_particle_fit.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/body/body_meshes.h>
@@ -132,96 +133,33 @@ namespace softgrain
 
   namespace
   {
-    /// Hertz's half-width for a plane-strain cylinder of radius R pressed by P per
-    /// unit length: a^2 = 4 P R / (pi E*), E* = E / (1 - nu^2)
-    double
-    hertz_half_width_formula(const NeoHookeanPlaneStrain &law,
-                             const double                 P,
-                             const double                 R)
-    {
-      const double E  = law.youngs_modulus();
-      const double nu = (3 * law.bulk_modulus() - 2 * law.shear_modulus()) /
-                        (2 * (3 * law.bulk_modulus() + law.shear_modulus()));
-      return std::sqrt(4 * P * R * (1 - nu * nu) / (M_PI * E));
-    }
-
     /// The contact pressure on the bottom plate (wall 2) against Hertz's
-    /// p(x) = p0 sqrt(1 - x^2 / a^2), p0 = 2 P / (pi a): the relative L2 error over the
-    /// plate, and the profile at the nodes. The discrete pressure is the multiplier
-    /// field sum_a lambda_a N_a, lambda_a = r_a / (h w_a) per reference length (the
-    /// mortar multiplier; for node-to-segment, the nodal forces over their lumped
-    /// lengths), turned into a pressure per current length. @p half_width gets the
-    /// half-width of the discrete pressure by its second moment.
-    double
-    hertz_pressure_error(const MoreauJeanIntegrator         &integrator,
-                         const double                        P,
-                         const double                        a,
-                         std::vector<std::array<double, 3>> &profile,
-                         double                             &half_width)
+    /// (analysis/hertz_pressure). Its nodal tractions are r_a / (h w_a) per reference
+    /// length: the mortar multiplier, or for node-to-segment the nodal forces over
+    /// their lumped lengths. A plate without force gives the error 1.
+    HertzPressure
+    bottom_plate_pressure(const MoreauJeanIntegrator &integrator,
+                          const double                P,
+                          const double                a)
     {
       const BoundaryCurve &curve = integrator.boundary_curve();
-      std::vector<double>  lambda(curve.n_nodes(), 0);
+      std::vector<double>  traction(curve.n_nodes(), 0);
       double               f = 0, fx = 0;
       for (const auto &contact : integrator.contacts())
         if (contact.wall == 2)
           {
-            lambda[contact.node] =
+            traction[contact.node] =
                 contact.force(0) /
                 (contact.weight > 0 ? contact.weight : curve.weight(contact.node));
             f += contact.force(0);
             fx += contact.force(0) * integrator.node_position(contact.node)[0];
           }
       if (!(f > 0))
-        return 1;
-      const double centre = fx / f, p0 = 2 * P / (M_PI * a);
-      const auto   exact = [&](const double x) {
-        return p0 * std::sqrt(std::max(0.0, 1 - (x - centre) * (x - centre) / (a * a)));
-      };
+        return HertzPressure();
       std::vector<Point<2>> x(curve.n_nodes());
-      double                middle = 0; // the disk's mid-height: below it, wall 2's side
       for (unsigned int n = 0; n < x.size(); ++n)
-        {
-          x[n] = integrator.node_position(n);
-          middle += x[n][1] / x.size();
-        }
-      const auto near_plate = [&](const unsigned int n) {
-        return lambda[n] > 0 ||
-               (std::abs(x[n][0] - centre) < 1.5 * a && x[n][1] < middle);
-      };
-      // the pressure has a square-root edge: many points per face
-      const dealii::QGauss<1> gauss(16);
-      double                  error = 0, norm = 0, m0 = 0, m1 = 0, m2 = 0, N[8];
-      for (unsigned int face = 0; face < curve.n_faces(); ++face)
-        {
-          const auto &nodes = curve.face(face);
-          if (std::none_of(nodes.begin(), nodes.end(), near_plate))
-            continue;
-          for (unsigned int q = 0; q < gauss.size(); ++q)
-            {
-              const double xi = gauss.point(q)[0];
-              curve.multiplier(xi, N);
-              double p_h = 0;
-              for (unsigned int i = 0; i < nodes.size(); ++i)
-                p_h += lambda[nodes[i]] * N[i];
-              const Tensor<1, 2> t  = curve.tangent(face, xi, x);
-              const double       ds = t.norm() * gauss.weight(q);
-              p_h *= curve.reference_metric(face, xi) / t.norm();
-              const double x_q = curve.point(face, xi, x)[0];
-              const double p   = exact(x_q);
-              error += (p_h - p) * (p_h - p) * ds;
-              norm += p * p * ds;
-              m0 += p_h * ds;
-              m1 += p_h * x_q * ds;
-              m2 += p_h * x_q * x_q * ds;
-            }
-        }
-      for (unsigned int n = 0; n < x.size(); ++n)
-        if (near_plate(n))
-          profile.push_back({{x[n][0] - centre, lambda[n], exact(x[n][0])}});
-      std::sort(profile.begin(), profile.end());
-      // a Hertz pressure has int p x^2 / int p = a^2 / 4 about its centre
-      half_width = 2 * std::sqrt(std::max(0.0, m2 / m0 - (m1 / m0) * (m1 / m0)));
-      return std::sqrt(error / norm);
+        x[n] = integrator.node_position(n);
+      return hertz_pressure(curve, x, traction, fx / f, P, a);
     }
   } // namespace
 
@@ -327,15 +265,14 @@ namespace softgrain
       }
     if (particle.plates)
       {
-        result.approach      = d - walls.height();
-        result.contact_nodes = integrator.contacts().size();
-        const double P       = programme.back() * E;
-        result.hertz_pressure_error =
-            hertz_pressure_error(integrator,
-                                 P,
-                                 hertz_half_width_formula(law, P, 0.5 * d),
-                                 result.hertz_profile,
-                                 result.hertz_half_width);
+        result.approach       = d - walls.height();
+        result.contact_nodes  = integrator.contacts().size();
+        const double        P = programme.back() * E;
+        const HertzPressure pressure =
+            bottom_plate_pressure(integrator, P, hertz_half_width(law, P, 0.5 * d));
+        result.hertz_pressure_error = pressure.error;
+        result.hertz_half_width     = pressure.half_width;
+        result.hertz_profile        = pressure.profile;
       }
     result.total_seconds = timer.wall_time();
     return result;
@@ -502,7 +439,7 @@ namespace softgrain
         const double nu = (3 * law.bulk_modulus() - 2 * law.shear_modulus()) /
                           (2 * (3 * law.bulk_modulus() + law.shear_modulus()));
         const double R       = 0.5 * particle.diameter;
-        const double a_exact = hertz_half_width_formula(law, P, R);
+        const double a_exact = hertz_half_width(law, P, R);
         const double delta_exact =
             2 * P * (1 - nu * nu) / (M_PI * E) * (2 * std::log(4 * R / a_exact) - 1);
         summary.set("hertz_half_width", run.hertz_half_width);

@@ -110,6 +110,13 @@ namespace softgrain
     {
       return weights[a];
     }
+    /// sum_a w_a / n_faces: the mean reference face length (the multipliers sum to
+    /// 1, so the weights sum to the boundary's length) [m]
+    double
+    mean_face_length() const
+    {
+      return mean_face;
+    }
     /// D^f_ij = int_f psi_i N_j dS, row-major (k + 1) x (k + 1), and w^f_i = int_f psi_i
     /// dS: the pieces of the rows of the faces that face a wall
     const std::vector<double> &
@@ -139,6 +146,7 @@ namespace softgrain
     unsigned int                                         k      = 1;
     bool                                                 linear = false;
     std::vector<double>                                  support_points, breaks;
+    double                                               mean_face = 0;
     std::vector<dealii::Polynomials::Polynomial<double>> basis;
     std::vector<Point<2>>                                reference_positions;
     std::vector<std::vector<unsigned int>>               faces;
