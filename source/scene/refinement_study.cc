@@ -40,4 +40,22 @@ namespace softgrain
         for (const unsigned int r : refinements)
           cases.emplace_back(k, r);
   }
+
+  CsvTable
+  RefinementStudy::convergence_table(const std::vector<std::string> &extra_columns)
+  {
+    std::vector<std::string> columns = {"degree",
+                                        "refinement",
+                                        "cells",
+                                        "dofs",
+                                        "error_L2",
+                                        "error_H1",
+                                        "error_quantity",
+                                        "newton_iterations",
+                                        "assembly_seconds",
+                                        "solve_seconds",
+                                        "total_seconds"};
+    columns.insert(columns.end(), extra_columns.begin(), extra_columns.end());
+    return CsvTable(columns);
+  }
 } // namespace softgrain

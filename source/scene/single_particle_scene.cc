@@ -1,6 +1,7 @@
 #include <softgrain/analysis/bulk_modulus_models.h>
 #include <softgrain/analysis/granular_stress.h>
 #include <softgrain/analysis/hertz_pressure.h>
+#include <softgrain/analysis/richardson_extrapolation.h>
 #include <softgrain/analysis/single_particle_fit.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/body/body_meshes.h>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <ostream>
 
 namespace softgrain
@@ -49,6 +51,16 @@ namespace softgrain
         Patterns::Double(0, 1),
         "Cells whose centre is closer than this fraction of d to an initial "
         "contact point are refined, radius halved each time [-].");
+    prm.declare_entry(
+        "Contact edge angle",
+        "0",
+        Patterns::Double(0, 40),
+        "0: the disk is deal.II's 5-cell hyper_ball. > 0: a 21-cell coarse mesh with "
+        "boundary vertices at this reference angle on either side of each wall's "
+        "touching point, kept on every refinement: set it to the angle where the "
+        "contact ends (summary.json / convergence.csv: contact_edge_angle) and the "
+        "edge's singularity sits at a vertex, so that the wall force converges "
+        "steadily instead of jumping as the edge passes from node to node [degrees].");
     prm.declare_entry("Target solid fraction",
                       "0.9",
                       Patterns::Double(0.1, 0.999),
@@ -67,6 +79,7 @@ namespace softgrain
     plates              = prm.get("Configuration") == "plates";
     contact_refinements = prm.get_integer("Contact refinements");
     contact_radius      = prm.get_double("Contact refinement radius");
+    edge_angle          = prm.get_double("Contact edge angle") * M_PI / 180;
     prm.leave_subsection();
   }
 
@@ -90,8 +103,13 @@ namespace softgrain
     if (particle.plates && mode != RigidWall::Mode::pressure)
       throw InputError("Single particle/Configuration = plates needs Walls/Mode = "
                        "pressure (the top plate is pushed with P from the programme)");
-    auto check = [&](const unsigned int k, const unsigned int r) {
-      if (MeshParameters::disk_dofs(k, r) > common.mesh.max_dofs)
+    if (particle.edge_angle > 0 && particle.edge_angle < 2 * M_PI / 180)
+      throw InputError("Single particle/Contact edge angle must be 0 (no fitted edge) "
+                       "or at least 2 degrees");
+    // the edge-fitted coarse mesh has 21 cells against the hyper_ball's 5
+    const double cells_ratio = particle.edge_angle > 0 ? 21.0 / 5.0 : 1.0;
+    auto         check       = [&](const unsigned int k, const unsigned int r) {
+      if (cells_ratio * MeshParameters::disk_dofs(k, r) > common.mesh.max_dofs)
         throw InputError("parameter 'Mesh/Global refinement' = " + std::to_string(r) +
                          " with degree " + std::to_string(k) +
                          " exceeds 'Mesh/Maximum DoFs'");
@@ -110,7 +128,11 @@ namespace softgrain
     FiniteElementParameters fe = common.finite_element;
     fe.degree                  = k;
     auto body                  = std::make_unique<DeformableBody<2>>(fe, law);
-    body_meshes::disk(body->triangulation(), Point<2>(), 0.5 * d, level);
+    if (particle.edge_angle > 0)
+      body_meshes::disk_with_edges(
+          body->triangulation(), Point<2>(), 0.5 * d, particle.edge_angle, level);
+    else
+      body_meshes::disk(body->triangulation(), Point<2>(), 0.5 * d, level);
     // local refinement around the points where the disk first touches the walls
     std::vector<Point<2>> touch = {Point<2>(0, -0.5 * d), Point<2>(0, 0.5 * d)};
     if (!particle.plates)
@@ -160,6 +182,61 @@ namespace softgrain
       for (unsigned int n = 0; n < x.size(); ++n)
         x[n] = integrator.node_position(n);
       return hertz_pressure(curve, x, traction, fx / f, P, a);
+    }
+
+    /// The reference angle, from each wall's touching point, at which the contact
+    /// ends: between the farthest loaded node and the first free one, where the gap
+    /// of the next two free nodes extrapolates to zero with the 3/2 power of a
+    /// Signorini edge (g ~ (s - s*)^(3/2)); the mean over the 8 edges [rad], 0 if
+    /// none was found.
+    double
+    contact_edge_angle(const MoreauJeanIntegrator &integrator, const BoxWalls &walls)
+    {
+      const BoundaryCurve &curve = integrator.boundary_curve();
+      double               sum   = 0;
+      unsigned int         edges = 0;
+      for (unsigned int w = 0; w < 4; ++w)
+        {
+          const RigidWall  &wall  = walls.walls()[w];
+          const double      omega = std::atan2(-wall.normal[1], -wall.normal[0]);
+          std::vector<bool> loaded(curve.n_nodes(), false);
+          for (const auto &contact : integrator.contacts())
+            if (contact.wall == int(w) && contact.force(0) > 0)
+              loaded[contact.node] = true;
+          for (const int side : {-1, 1})
+            {
+              // (angle from the touching point, gap) of this side's nodes
+              double                                 s_loaded = -1;
+              std::vector<std::pair<double, double>> free;
+              for (unsigned int a = 0; a < curve.n_nodes(); ++a)
+                {
+                  const Point<2> &X = curve.reference_position(a);
+                  const double    delta =
+                      std::remainder(std::atan2(X[1], X[0]) - omega, 2 * M_PI);
+                  if (side * delta < 0 || std::abs(delta) > M_PI / 4)
+                    continue;
+                  if (loaded[a])
+                    s_loaded = std::max(s_loaded, std::abs(delta));
+                  else
+                    free.emplace_back(std::abs(delta),
+                                      wall.gap(integrator.node_position(a)));
+                }
+              if (s_loaded < 0)
+                continue;
+              std::sort(free.begin(), free.end());
+              const auto first = std::find_if(free.begin(), free.end(), [&](auto &f) {
+                return f.first > s_loaded;
+              });
+              if (free.end() - first < 2 || !(first->second > 0) ||
+                  !(first[1].second > first->second))
+                continue;
+              const double rho = std::pow(first->second / first[1].second, 2.0 / 3.0);
+              const double s   = (first->first - rho * first[1].first) / (1 - rho);
+              sum += std::clamp(s, s_loaded, first->first);
+              ++edges;
+            }
+        }
+      return edges > 0 ? sum / edges : 0;
     }
   } // namespace
 
@@ -274,6 +351,8 @@ namespace softgrain
         result.hertz_half_width     = pressure.half_width;
         result.hertz_profile        = pressure.profile;
       }
+    else
+      result.contact_edge_angle = contact_edge_angle(integrator, walls);
     result.total_seconds = timer.wall_time();
     return result;
   }
@@ -290,25 +369,31 @@ namespace softgrain
                << " refinement=" << r << std::endl;
         runs.push_back(run_case(k, r));
       }
-    // error against the finest case (the most DoFs)
     const auto &finest =
         *std::max_element(runs.begin(), runs.end(), [](auto &a, auto &b) {
           return a.dofs < b.dofs;
         });
-    const double reference = finest.levels.back().P_over_E;
-    CsvTable     table({"degree",
-                        "refinement",
-                        "cells",
-                        "dofs",
-                        "error_L2",
-                        "error_H1",
-                        "error_quantity",
-                        "P_over_E",
-                        "phi",
-                        "newton_iterations",
-                        "assembly_seconds",
-                        "solve_seconds",
-                        "total_seconds"});
+    // per degree, from its three finest consecutive refinements: the observed order and
+    // the limit; the error is taken against the limit of the highest degree that has
+    // one, else against the finest case (the most DoFs)
+    std::map<unsigned int, RichardsonExtrapolation> limits;
+    for (const auto &run : runs)
+      {
+        std::map<unsigned int, double> by_refinement;
+        for (const auto &other : runs)
+          if (other.degree == run.degree)
+            by_refinement[other.refinement] = other.levels.back().P_over_E;
+        const unsigned int r = by_refinement.rbegin()->first;
+        if (r >= 2 && by_refinement.count(r - 1) && by_refinement.count(r - 2))
+          if (const auto e = richardson_extrapolation(
+                  by_refinement[r - 2], by_refinement[r - 1], by_refinement[r]))
+            limits[run.degree] = *e;
+      }
+    const bool   extrapolated = !limits.empty();
+    const double reference =
+        extrapolated ? limits.rbegin()->second.limit : finest.levels.back().P_over_E;
+    CsvTable table =
+        RefinementStudy::convergence_table({"P_over_E", "phi", "contact_edge_angle"});
     for (const auto &run : runs)
       {
         unsigned int newton = 0;
@@ -319,11 +404,12 @@ namespace softgrain
         table.set("refinement", run.refinement);
         table.set("cells", run.cells);
         table.set("dofs", double(run.dofs));
-        if (&run != &finest) // the reference itself has no error to show
+        if (extrapolated || &run != &finest) // the finest case has no error to show
           table.set("error_quantity",
                     std::abs(run.levels.back().P_over_E - reference) / reference);
         table.set("P_over_E", run.levels.back().P_over_E);
         table.set("phi", run.levels.back().phi);
+        table.set("contact_edge_angle", run.contact_edge_angle * 180 / M_PI);
         table.set("newton_iterations", newton);
         // assembly_seconds / solve_seconds stay empty: the integrator does not split
         // its time that way (total_seconds is measured)
@@ -332,8 +418,16 @@ namespace softgrain
     output.write_atomically("convergence.csv", table.to_string());
     JsonSummary summary;
     summary.set("reference_P_over_E", reference);
-    summary.set("reference_degree", finest.degree);
-    summary.set("reference_refinement", finest.refinement);
+    summary.set("reference", extrapolated ? "extrapolated" : "finest case");
+    summary.set("reference_degree",
+                extrapolated ? limits.rbegin()->first : finest.degree);
+    if (!extrapolated)
+      summary.set("reference_refinement", finest.refinement);
+    for (const auto &[k, e] : limits)
+      {
+        summary.set("extrapolated_P_over_E_k" + std::to_string(k), e.limit);
+        summary.set("observed_order_k" + std::to_string(k), e.order);
+      }
     summary.set("target_solid_fraction", particle.target_phi);
     output.write_atomically("summary.json", summary.to_string());
   }
@@ -408,6 +502,8 @@ namespace softgrain
     summary.set("levels", static_cast<unsigned int>(run.levels.size()));
     summary.set("final_P_over_E", run.levels.back().P_over_E);
     summary.set("final_phi", run.levels.back().phi);
+    if (!particle.plates)
+      summary.set("contact_edge_angle", run.contact_edge_angle * 180 / M_PI);
     if (common.walls.mode == RigidWall::Mode::pressure && phi.size() >= 3 &&
         !particle.plates)
       {

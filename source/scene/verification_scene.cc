@@ -203,17 +203,7 @@ namespace softgrain
         return;
       }
 
-    CsvTable                table({"degree",
-                                   "refinement",
-                                   "cells",
-                                   "dofs",
-                                   "error_L2",
-                                   "error_H1",
-                                   "error_quantity",
-                                   "newton_iterations",
-                                   "assembly_seconds",
-                                   "solve_seconds",
-                                   "total_seconds"});
+    CsvTable                table = RefinementStudy::convergence_table();
     JsonSummary             summary;
     std::vector<CaseResult> results;
     summary.set("scene", scene_name);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 using namespace softgrain;
@@ -175,4 +176,45 @@ TEST(Hertz, MortarPressureProfileConvergesToHertz)
     }
   EXPECT_LT(errors[1], 0.6 * errors[0]);
   EXPECT_LT(errors[1], 0.1);
+}
+
+TEST(SingleParticle, EdgeFittedMeshConvergesMonotonicallyUnderDisplacementControl)
+{
+  // prm/single_particle_study.prm (phi_p = 0.90, nu = 0.4999): on the mesh with
+  // vertices at the contact edges (Contact edge angle, from the edge estimate of an
+  // ordinary mesh) P/E falls monotonically with h for k = 2, 3, 4, Q3 at an observed
+  // order of about 2, and the degrees close in on one value; on the 5-cell hyper_ball
+  // the edge wanders between the nodes and P/E does not settle (doc/verification.md)
+  std::filesystem::current_path(SOFTGRAIN_SOURCE_DIR);
+  const auto scene_with = [](const std::string &overrides) {
+    dealii::ParameterHandler prm;
+    scenes::declare_parameters(prm);
+    prm.parse_input("prm/single_particle_study.prm", "", false, false);
+    prm.parse_input_from_string(set("Refinement study", "Enabled", "false") + overrides);
+    return SingleParticleScene(prm, nullptr);
+  };
+  // the edge where the prm file puts it: the estimate of an unfitted Q3 mesh
+  const auto plain = scene_with(set("Single particle", "Contact edge angle", "0"));
+  // (the 3/2-power estimate is good to a few tenths of a degree on this mesh)
+  EXPECT_NEAR(plain.run_case(3, 2).contact_edge_angle * 180 / M_PI, 21.2, 0.5);
+
+  const auto                                  fitted = scene_with("");
+  std::map<unsigned int, std::vector<double>> P;
+  for (const unsigned int k : {2u, 3u, 4u})
+    for (const unsigned int r : {0u, 1u, 2u})
+      {
+        P[k].push_back(fitted.run_case(k, r).levels.back().P_over_E);
+        std::cout << "k = " << k << ", refinement " << r << ": P/E = " << P[k].back()
+                  << std::endl;
+      }
+  for (const unsigned int k : {2u, 3u, 4u})
+    {
+      EXPECT_LT(P[k][1], P[k][0]) << "k = " << k;
+      EXPECT_LT(P[k][2], P[k][1]) << "k = " << k;
+    }
+  const double order = std::log2((P[3][0] - P[3][1]) / (P[3][1] - P[3][2]));
+  std::cout << "Q3 observed order " << order << std::endl;
+  EXPECT_GT(order, 1.5);
+  EXPECT_LT(std::abs(P[3][2] - P[4][2]) / P[4][2], 1e-3);
+  EXPECT_LT(std::abs(P[3][2] - P[4][2]), std::abs(P[2][2] - P[4][2]));
 }

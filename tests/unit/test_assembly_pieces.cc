@@ -1,13 +1,19 @@
 // The pieces of the assembly scene, each against an independent answer: the broad
 // phase against all pairs, the node-to-segment projection against geometry done by
 // hand, the geometric deposit (no overlap, inside the box, reproducible), the granular
-// stress of a configuration whose stress is known, and the model fits on data made
-// from known parameters.
+// stress of a configuration whose stress is known, the model fits on data made
+// from known parameters, and the edge-fitted disk mesh against the circle.
 #include <softgrain/analysis/bulk_modulus_models.h>
 #include <softgrain/analysis/granular_stress.h>
+#include <softgrain/analysis/richardson_extrapolation.h>
+#include <softgrain/body/body_meshes.h>
 #include <softgrain/contact/body_contact.h>
 #include <softgrain/contact/broad_phase.h>
 #include <softgrain/scene/disk_packing.h>
+
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria.h>
 
 #include <gtest/gtest.h>
 
@@ -222,4 +228,60 @@ TEST(BulkModulusModels, FiniteDifferencesAndFitsRecoverKnownParameters)
   EXPECT_NEAR(equation_k1(phi_0, Z_0, phi_0, Z_0),
               Z_0 * phi_0 / M_PI * (1.5 / 4 - 1.0 / 8),
               1e-15);
+}
+
+TEST(BodyMeshes, EdgeFittedDiskIsTheCircleWithVerticesAtTheEdges)
+{
+  // on every refinement: the area of the circle (degree-4 mapping: ~h^8), no cell of
+  // small or negative measure, and boundary vertices at omega +- theta around each
+  // axis (the contact edges stay vertices of the nested meshes)
+  const double           R = 0.5, theta = 21.2 * M_PI / 180;
+  const dealii::Point<2> centre(0.3, -0.2);
+  for (unsigned int r = 0; r < 4; ++r)
+    {
+      dealii::Triangulation<2> tria;
+      body_meshes::disk_with_edges(tria, centre, R, theta, r);
+      EXPECT_EQ(tria.n_active_cells(), 21u << (2 * r));
+      EXPECT_NEAR(dealii::GridTools::volume(tria, dealii::MappingQ<2>(4)),
+                  M_PI * R * R,
+                  1e-6 * std::pow(0.25, r));
+      double smallest = 1e300, largest = 0;
+      for (const auto &cell : tria.active_cell_iterators())
+        {
+          smallest = std::min(smallest, cell->measure());
+          largest  = std::max(largest, cell->measure());
+        }
+      EXPECT_GT(smallest, 0.15 * largest) << "refinement " << r;
+      unsigned int at_edges = 0;
+      for (const auto &cell : tria.active_cell_iterators())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary())
+            for (unsigned int v = 0; v < 2; ++v)
+              {
+                const dealii::Tensor<1, 2> x = face->vertex(v) - centre;
+                EXPECT_NEAR(x.norm(), R, 1e-12);
+                const double angle = std::atan2(x[1], x[0]);
+                for (int w = 0; w < 4; ++w)
+                  for (const int s : {-1, 1})
+                    if (std::abs(std::remainder(angle - w * M_PI / 2 - s * theta,
+                                                2 * M_PI)) < 1e-12)
+                      ++at_edges;
+              }
+      EXPECT_EQ(at_edges, 16u) << "refinement " << r; // 8 vertices, 2 faces each
+    }
+}
+
+TEST(RichardsonExtrapolation, ExactOnAPowerLawAndSilentWithoutMonotoneConvergence)
+{
+  const double q = 0.0867, C = 0.013, p = 1.7;
+  const auto   value = [&](int r) {
+    return q + C * std::pow(0.5, p * r);
+  };
+  const auto e = richardson_extrapolation(value(1), value(2), value(3));
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(e->order, p, 1e-12);
+  EXPECT_NEAR(e->limit, q, 1e-15);
+  EXPECT_FALSE(richardson_extrapolation(1.0, 0.9, 0.95).has_value()); // alternates
+  EXPECT_FALSE(richardson_extrapolation(1.0, 0.9, 0.7).has_value());  // not converging
+  EXPECT_FALSE(richardson_extrapolation(1.0, 0.9, 0.81).has_value()); // order 0.15
 }

@@ -17,6 +17,22 @@ namespace softgrain
          double                    radius,
          unsigned int              n_refinements);
 
+    /// Disk whose coarse mesh has boundary vertices at the angles omega +- @p edge_angle
+    /// [rad] around each axis direction omega = 0, pi/2, pi, 3 pi/2 (and at the
+    /// diagonals): a 3 x 3 grid of cells in the middle and a ring of 12 cells. Set to
+    /// the reference angle at which the contact with a wall ends, it puts a vertex at
+    /// that free boundary on every refinement, so the contact edge's singularity sits
+    /// at a vertex of nested meshes instead of wandering between the nodes. Spherical
+    /// manifold (id 0) on the ring's faces that touch the circle, transfinite
+    /// interpolation (id 1) inside the ring cells, flat in the middle; boundary id 0. 0 <
+    /// edge_angle < pi/4 (strictly, with some room).
+    void
+    disk_with_edges(dealii::Triangulation<2> &tria,
+                    const dealii::Point<2>   &center,
+                    double                    radius,
+                    double                    edge_angle,
+                    unsigned int              n_refinements);
+
     /// Quarter of the annulus A <= |X| <= B in the first quadrant (3 cells per
     /// coarse layer, radial refinement follows the manifold). Boundary ids: 0 inner
     /// circle, 1 outer circle, 2 the edge on the y axis (x = 0), 3 the edge on the x

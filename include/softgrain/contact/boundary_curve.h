@@ -49,6 +49,13 @@ namespace softgrain
     {
       return reference_positions.size();
     }
+    /// the reference position of node @p a
+    const Point<2> &
+    reference_position(unsigned int a) const
+    {
+      return reference_positions[a];
+    }
+
     /// the k + 1 nodes of face @p f, counter-clockwise
     const std::vector<unsigned int> &
     face(unsigned int f) const

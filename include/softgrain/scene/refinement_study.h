@@ -1,7 +1,10 @@
 #pragma once
 
+#include <softgrain/io/csv_table.h>
+
 #include <deal.II/base/parameter_handler.h>
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -24,5 +27,11 @@ namespace softgrain
     {
       return !cases.empty();
     }
+
+    /// the empty convergence.csv: degree, refinement, cells, dofs, the errors
+    /// (error_L2, error_H1, error_quantity), newton_iterations, the times, then a
+    /// scene's @p extra_columns
+    static CsvTable
+    convergence_table(const std::vector<std::string> &extra_columns = {});
   };
 } // namespace softgrain

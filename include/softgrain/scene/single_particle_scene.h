@@ -37,6 +37,9 @@ namespace softgrain
       unsigned int contact_refinements = 0;
       double       contact_radius      = 0.2; ///< over d
       double       target_phi          = 0.9; ///< velocity mode
+      /// reference angle of the contact edges for the edge-fitted mesh [rad]; 0: the
+      /// 5-cell hyper_ball
+      double edge_angle = 0;
 
       static void
       declare(dealii::ParameterHandler &prm);
@@ -64,6 +67,9 @@ namespace softgrain
       double                   phi_0 = 0, total_seconds = 0;
       double                   hertz_half_width = 0, approach = 0; ///< plates only
       std::size_t              contact_nodes = 0;
+      /// box: the reference angle at which the contact with the walls ends, from
+      /// the gaps of the first free nodes (mean of the 8 edges) [rad]; 0 if none
+      double contact_edge_angle = 0;
       /// plates: the relative L2 error of the contact pressure on the bottom plate
       /// against Hertz's p0 sqrt(1 - x^2 / a^2), and the profile (x, p_h, p)
       double                             hertz_pressure_error = 0;
