@@ -44,7 +44,8 @@ namespace softgrain
                       "0",
                       Patterns::Integer(0, 10),
                       "Extra refinements of the cells near the initial contact points "
-                      "(hanging nodes are constrained) [-].");
+                      "(hanging nodes are constrained); with a Contact edge angle, of "
+                      "the cells at the 8 contact-edge vertices instead [-].");
     prm.declare_entry(
         "Contact refinement radius",
         "0.2",
@@ -61,6 +62,14 @@ namespace softgrain
         "contact ends (summary.json / convergence.csv: contact_edge_angle) and the "
         "edge's singularity sits at a vertex, so that the wall force converges "
         "steadily instead of jumping as the edge passes from node to node [degrees].");
+    prm.declare_entry(
+        "Study refines",
+        "global",
+        Patterns::Selection("global|contact edges"),
+        "What the Refinement study/Refinements count. global: global refinements of "
+        "the coarse mesh. contact edges: layers of refinement of the cells at the 8 "
+        "contact-edge vertices (a geometric mesh towards the edges' singularities), on "
+        "the mesh of Mesh/Global refinement; needs a Contact edge angle.");
     prm.declare_entry("Target solid fraction",
                       "0.9",
                       Patterns::Double(0.1, 0.999),
@@ -80,6 +89,7 @@ namespace softgrain
     contact_refinements = prm.get_integer("Contact refinements");
     contact_radius      = prm.get_double("Contact refinement radius");
     edge_angle          = prm.get_double("Contact edge angle") * M_PI / 180;
+    study_refines_edges = prm.get("Study refines") == "contact edges";
     prm.leave_subsection();
   }
 
@@ -106,6 +116,9 @@ namespace softgrain
     if (particle.edge_angle > 0 && particle.edge_angle < 2 * M_PI / 180)
       throw InputError("Single particle/Contact edge angle must be 0 (no fitted edge) "
                        "or at least 2 degrees");
+    if (particle.study_refines_edges && !(particle.edge_angle > 0))
+      throw InputError("Single particle/Study refines = contact edges needs a Single "
+                       "particle/Contact edge angle > 0");
     // the edge-fitted coarse mesh has 21 cells against the hyper_ball's 5
     const double cells_ratio = particle.edge_angle > 0 ? 21.0 / 5.0 : 1.0;
     auto         check       = [&](const unsigned int k, const unsigned int r) {
@@ -116,12 +129,13 @@ namespace softgrain
     };
     check(common.finite_element.degree, common.mesh.refinement);
     for (const auto &[k, r] : study.cases)
-      check(k, r);
+      check(k, particle.study_refines_edges ? common.mesh.refinement : r);
   }
 
   std::unique_ptr<DeformableBody<2>>
   SingleParticleScene::make_disk(const unsigned int           k,
                                  const unsigned int           level,
+                                 const unsigned int           local,
                                  const NeoHookeanPlaneStrain &law) const
   {
     const double            d  = particle.diameter;
@@ -133,6 +147,29 @@ namespace softgrain
           body->triangulation(), Point<2>(), 0.5 * d, particle.edge_angle, level);
     else
       body_meshes::disk(body->triangulation(), Point<2>(), 0.5 * d, level);
+    if (particle.edge_angle > 0)
+      {
+        // a geometric mesh towards the edges' singularities: the cells at the 8 edge
+        // vertices refined again and again
+        std::vector<Point<2>> edges;
+        for (unsigned int w = 0; w < 4; ++w)
+          for (const int side : {-1, 1})
+            {
+              const double angle = w * M_PI / 2 + side * particle.edge_angle;
+              edges.emplace_back(0.5 * d * std::cos(angle), 0.5 * d * std::sin(angle));
+            }
+        for (unsigned int i = 0; i < local; ++i)
+          {
+            for (const auto &cell : body->triangulation().active_cell_iterators())
+              for (const unsigned int v : cell->vertex_indices())
+                for (const auto &p : edges)
+                  if (cell->vertex(v).distance(p) < 1e-10 * d)
+                    cell->set_refine_flag();
+            body->triangulation().execute_coarsening_and_refinement();
+          }
+        body->setup();
+        return body;
+      }
     // local refinement around the points where the disk first touches the walls
     std::vector<Point<2>> touch = {Point<2>(0, -0.5 * d), Point<2>(0, 0.5 * d)};
     if (!particle.plates)
@@ -141,7 +178,7 @@ namespace softgrain
         touch.emplace_back(0.5 * d, 0);
       }
     double radius = particle.contact_radius * d;
-    for (unsigned int i = 0; i < particle.contact_refinements; ++i, radius /= 2)
+    for (unsigned int i = 0; i < local; ++i, radius /= 2)
       {
         for (const auto &cell : body->triangulation().active_cell_iterators())
           for (const auto &p : touch)
@@ -254,7 +291,9 @@ namespace softgrain
 
     const NeoHookeanPlaneStrain law =
         NeoHookeanPlaneStrain::from_parameters(common.material);
-    const auto         disk = make_disk(k, level, law);
+    const auto         disk = particle.study_refines_edges
+                                  ? make_disk(k, common.mesh.refinement, level, law)
+                                  : make_disk(k, level, particle.contact_refinements, law);
     DeformableBody<2> &body = *disk;
     result.cells            = body.triangulation().n_active_cells();
     result.dofs             = body.n_dofs();

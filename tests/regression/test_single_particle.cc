@@ -2,6 +2,7 @@
 // equilibrium curve P(phi) does not depend on the dynamics' parameters (nor on one
 // Newton iteration per step), the contacts do
 // not penetrate, the disk keeps its area, and stiff materials reach P/E = 0.5.
+#include <softgrain/analysis/richardson_extrapolation.h>
 #include <softgrain/scene/scene.h>
 #include <softgrain/scene/single_particle_scene.h>
 
@@ -180,41 +181,44 @@ TEST(Hertz, MortarPressureProfileConvergesToHertz)
 
 TEST(SingleParticle, EdgeFittedMeshConvergesMonotonicallyUnderDisplacementControl)
 {
-  // prm/single_particle_study.prm (phi_p = 0.90, nu = 0.4999): on the mesh with
-  // vertices at the contact edges (Contact edge angle, from the edge estimate of an
-  // ordinary mesh) P/E falls monotonically with h for k = 2, 3, 4, Q3 at an observed
-  // order of about 2, and the degrees close in on one value; on the 5-cell hyper_ball
-  // the edge wanders between the nodes and P/E does not settle (doc/verification.md)
+  // prm/single_particle_study.prm (phi_p = 0.90, nu = 0.4999) on the coarse mesh
+  // with vertices at the contact edges (21.04 degrees), refined 2, 3, 4 times at those
+  // vertices: P/E falls monotonically for k = 2, 3, 4, the error is quartered by each
+  // layer (observed order ~2 in the edge cells' size), the Q3 and Q4 limits agree
+  // within 2e-5, and the edge estimate of the finest case is the vertex's angle
   std::filesystem::current_path(SOFTGRAIN_SOURCE_DIR);
-  const auto scene_with = [](const std::string &overrides) {
-    dealii::ParameterHandler prm;
-    scenes::declare_parameters(prm);
-    prm.parse_input("prm/single_particle_study.prm", "", false, false);
-    prm.parse_input_from_string(set("Refinement study", "Enabled", "false") + overrides);
-    return SingleParticleScene(prm, nullptr);
-  };
-  // the edge where the prm file puts it: the estimate of an unfitted Q3 mesh
-  const auto plain = scene_with(set("Single particle", "Contact edge angle", "0"));
-  // (the 3/2-power estimate is good to a few tenths of a degree on this mesh)
-  EXPECT_NEAR(plain.run_case(3, 2).contact_edge_angle * 180 / M_PI, 21.2, 0.5);
-
-  const auto                                  fitted = scene_with("");
+  dealii::ParameterHandler prm;
+  scenes::declare_parameters(prm);
+  prm.parse_input("prm/single_particle_study.prm", "", false, false);
+  prm.parse_input_from_string(set("Refinement study", "Enabled", "false") +
+                              set("Mesh", "Global refinement", "0"));
+  const SingleParticleScene                   scene(prm, nullptr);
   std::map<unsigned int, std::vector<double>> P;
   for (const unsigned int k : {2u, 3u, 4u})
-    for (const unsigned int r : {0u, 1u, 2u})
+    for (const unsigned int layers : {2u, 3u, 4u})
       {
-        P[k].push_back(fitted.run_case(k, r).levels.back().P_over_E);
-        std::cout << "k = " << k << ", refinement " << r << ": P/E = " << P[k].back()
-                  << std::endl;
+        const auto result = scene.run_case(k, layers);
+        P[k].push_back(result.levels.back().P_over_E);
+        std::cout << "k = " << k << ", " << layers << " layers: P/E = " << P[k].back()
+                  << ", contact edge at " << result.contact_edge_angle * 180 / M_PI
+                  << " degrees" << std::endl;
+        if (k == 3 && layers == 4)
+          EXPECT_NEAR(result.contact_edge_angle * 180 / M_PI, 21.04, 0.05);
       }
+  std::map<unsigned int, RichardsonExtrapolation> limit;
   for (const unsigned int k : {2u, 3u, 4u})
     {
       EXPECT_LT(P[k][1], P[k][0]) << "k = " << k;
       EXPECT_LT(P[k][2], P[k][1]) << "k = " << k;
+      const auto e = richardson_extrapolation(P[k][0], P[k][1], P[k][2]);
+      ASSERT_TRUE(e.has_value()) << "k = " << k;
+      limit[k] = *e;
+      std::cout << "k = " << k << ": observed order " << e->order << ", limit "
+                << e->limit << std::endl;
     }
-  const double order = std::log2((P[3][0] - P[3][1]) / (P[3][1] - P[3][2]));
-  std::cout << "Q3 observed order " << order << std::endl;
-  EXPECT_GT(order, 1.5);
-  EXPECT_LT(std::abs(P[3][2] - P[4][2]) / P[4][2], 1e-3);
-  EXPECT_LT(std::abs(P[3][2] - P[4][2]), std::abs(P[2][2] - P[4][2]));
+  for (const unsigned int k : {3u, 4u})
+    EXPECT_NEAR(limit[k].order, 2.0, 0.3) << "k = " << k;
+  EXPECT_LT(std::abs(limit[3].limit - limit[4].limit) / limit[4].limit, 2e-5);
+  // Q2 on the 21 coarse cells carries its interior error (~1e-4)
+  EXPECT_LT(std::abs(limit[2].limit - limit[4].limit) / limit[4].limit, 5e-4);
 }

@@ -40,6 +40,9 @@ namespace softgrain
       /// reference angle of the contact edges for the edge-fitted mesh [rad]; 0: the
       /// 5-cell hyper_ball
       double edge_angle = 0;
+      /// a refinement study's refinements are layers of refinement at the contact
+      /// edges (on the mesh of Mesh/Global refinement) instead of global ones
+      bool study_refines_edges = false;
 
       static void
       declare(dealii::ParameterHandler &prm);
@@ -82,8 +85,9 @@ namespace softgrain
     void
     run() override;
 
-    /// One compression at degree @p k and refinement @p level; VTU per level into
-    /// @p files if given.
+    /// One compression at degree @p k and refinement @p level (global refinements, or
+    /// with 'Study refines = contact edges' the layers of refinement at the contact
+    /// edges); VTU per level into @p files if given.
     RunResult
     run_case(unsigned int k, unsigned int level, LevelOutput *files = nullptr) const;
 
@@ -94,9 +98,13 @@ namespace softgrain
     }
 
   private:
-    /// the disk of degree @p k after @p level refinements and the local ones
+    /// the disk of degree @p k after @p level global refinements and @p local ones
+    /// (around the contact edges if fitted, else around the first contact points)
     std::unique_ptr<DeformableBody<2>>
-    make_disk(unsigned int k, unsigned int level, const NeoHookeanPlaneStrain &law) const;
+    make_disk(unsigned int                 k,
+              unsigned int                 level,
+              unsigned int                 local,
+              const NeoHookeanPlaneStrain &law) const;
     void
     run_study() const;
     void
