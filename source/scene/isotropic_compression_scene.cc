@@ -1,3 +1,4 @@
+#include <softgrain/analysis/body_overlap.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/body/body_meshes.h>
 #include <softgrain/io/csv_table.h>
@@ -110,6 +111,21 @@ namespace softgrain
         }
       return area;
     }
+
+    /// The bodies' overlap on their curved boundaries, 16 points per face
+    BodyOverlap
+    curved_overlap(const MoreauJeanIntegrator &integrator)
+    {
+      std::vector<std::vector<Point<2>>> outlines;
+      for (unsigned int b = 0; b < integrator.n_bodies(); ++b)
+        {
+          std::vector<Point<2>> x(integrator.nodes(b).size());
+          for (unsigned int a = 0; a < x.size(); ++a)
+            x[a] = integrator.node_position(a, b);
+          outlines.push_back(sampled_outline(integrator.boundary_curve(b), x, 16));
+        }
+      return body_overlap(outlines);
+    }
   } // namespace
 
   std::vector<IsotropicCompressionScene::LevelResult>
@@ -201,6 +217,7 @@ namespace softgrain
         std::tie(row.granular, row.node_contacts) = granular_now();
         row.max_penetration = row.run.max_penetration / packing.d_min;
         row.penetration     = row.run.last.max_penetration / packing.d_min;
+        row.max_overlap     = curved_overlap(integrator).max_pair_fraction;
         row.seconds         = level_timer.wall_time();
         levels.push_back(row);
 
@@ -302,6 +319,7 @@ namespace softgrain
       .column("sigma_l", [](const Row &r, auto) { return r.granular.sigma_l; })
       .column("eps_l", [](const Row &r, auto) { return r.granular.eps_l; })
       .column("max_penetration", [](const Row &r, auto) { return r.max_penetration; })
+      .column("max_overlap_over_area", [](const Row &r, auto) { return r.max_overlap; })
       .column("penetration", [](const Row &r, auto) { return r.penetration; })
       .column("area_change", [](const Row &r, auto) { return r.max_area_change; });
     // clang-format on
@@ -331,7 +349,7 @@ namespace softgrain
     const double  seconds = timer.wall_time();
 
     std::vector<double> phi, P, Z;
-    double              max_mismatch = 0, max_penetration = 0, max_area_change = 0;
+    double max_mismatch = 0, max_penetration = 0, max_area_change = 0, max_overlap = 0;
     for (const auto &row : levels)
       {
         phi.push_back(row.phi);
@@ -340,6 +358,7 @@ namespace softgrain
         max_mismatch = std::max(
             max_mismatch, std::abs(row.granular.pressure - row.P_over_E) / row.P_over_E);
         max_penetration = std::max(max_penetration, row.max_penetration);
+        max_overlap     = std::max(max_overlap, row.max_overlap);
         max_area_change = std::max(max_area_change, row.max_area_change);
       }
     const auto  a = bulk_modulus_models::assess(phi, P, Z, models);
@@ -374,6 +393,7 @@ namespace softgrain
     set_finite("R2_k2", a.R2_k2);
     summary.set("max_pressure_mismatch", max_mismatch);
     summary.set("max_penetration_over_d_min", max_penetration);
+    summary.set("max_overlap_over_area", max_overlap);
     summary.set("max_area_change", max_area_change);
     summary.set("run_seconds", seconds);
     output.write_atomically("summary.json", summary.to_string());

@@ -203,7 +203,9 @@ TEST(SingleParticle, EdgeFittedMeshConvergesMonotonicallyUnderDisplacementContro
                   << ", contact edge at " << result.contact_edge_angle * 180 / M_PI
                   << " degrees" << std::endl;
         if (k == 3 && layers == 4)
-          EXPECT_NEAR(result.contact_edge_angle * 180 / M_PI, 21.04, 0.05);
+          {
+            EXPECT_NEAR(result.contact_edge_angle * 180 / M_PI, 21.04, 0.05);
+          }
       }
   std::map<unsigned int, RichardsonExtrapolation> limit;
   for (const unsigned int k : {2u, 3u, 4u})

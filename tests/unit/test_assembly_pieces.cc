@@ -2,10 +2,13 @@
 // phase against all pairs, the node-to-segment projection against geometry done by
 // hand, the geometric deposit (no overlap, inside the box, reproducible), the granular
 // stress of a configuration whose stress is known, the model fits on data made
-// from known parameters, and the edge-fitted disk mesh against the circle.
+// from known parameters, the edge-fitted disk mesh against the circle, and the
+// overlap of curved bodies against the lens of two circles.
+#include <softgrain/analysis/body_overlap.h>
 #include <softgrain/analysis/bulk_modulus_models.h>
 #include <softgrain/analysis/granular_stress.h>
 #include <softgrain/analysis/richardson_extrapolation.h>
+#include <softgrain/base/exceptions.h>
 #include <softgrain/body/body_meshes.h>
 #include <softgrain/contact/body_contact.h>
 #include <softgrain/contact/broad_phase.h>
@@ -284,4 +287,32 @@ TEST(RichardsonExtrapolation, ExactOnAPowerLawAndSilentWithoutMonotoneConvergenc
   EXPECT_FALSE(richardson_extrapolation(1.0, 0.9, 0.95).has_value()); // alternates
   EXPECT_FALSE(richardson_extrapolation(1.0, 0.9, 0.7).has_value());  // not converging
   EXPECT_FALSE(richardson_extrapolation(1.0, 0.9, 0.81).has_value()); // order 0.15
+}
+
+TEST(BodyOverlap, LensOfTwoCirclesAndNothingForBodiesApart)
+{
+  // circles of radius R at centre distance c: the lens 2 R^2 acos(c / 2R) -
+  // (c / 2) sqrt(4 R^2 - c^2); the sampled polygons miss it by O(1 / n^2)
+  const double R = 0.5, c = 0.9;
+  const auto   circle = [&](const double x0, const double y0) {
+    std::vector<dealii::Point<2>> outline;
+    for (unsigned int i = 0; i < 4096; ++i)
+      {
+        const double t = 2 * M_PI * i / 4096;
+        outline.emplace_back(x0 + R * std::cos(t), y0 + R * std::sin(t));
+      }
+    return outline;
+  };
+  const double lens =
+      2 * R * R * std::acos(c / (2 * R)) - 0.5 * c * std::sqrt(4 * R * R - c * c);
+  const BodyOverlap two = body_overlap({circle(0, 0), circle(c, 0), circle(0, 3)});
+  EXPECT_EQ(two.overlapping_pairs, 1u);
+  EXPECT_NEAR(two.total_area, lens, 1e-3 * lens);
+  EXPECT_NEAR(two.max_pair_fraction, lens / (M_PI * R * R), 1e-3 * lens);
+  const BodyOverlap apart = body_overlap({circle(0, 0), circle(1.001, 0)});
+  EXPECT_EQ(apart.overlapping_pairs, 0u);
+  EXPECT_EQ(apart.total_area, 0.0);
+  // an inverted (figure-of-eight) outline is named, not measured
+  std::vector<dealii::Point<2>> eight = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+  EXPECT_THROW(body_overlap({eight, circle(0, 0)}), SolverFailure);
 }

@@ -35,7 +35,10 @@ namespace softgrain
       double        max_area_change = 0;
       /// over d_min: over all steps of the level (the transients after a pressure
       /// increase too), and at the equilibrium state (the level's last step)
-      double                  max_penetration = 0, penetration = 0;
+      double max_penetration = 0, penetration = 0;
+      /// the largest overlap of two bodies on their curved boundaries at
+      /// equilibrium, over the smaller one's area (analysis/body_overlap)
+      double                  max_overlap   = 0;
       unsigned int            node_contacts = 0;
       LevelRunner::Statistics run; ///< steps, cuts, solver work of the level
       double seconds = 0;          ///< the level's wall time, measurements included
