@@ -143,12 +143,9 @@ namespace softgrain
     fe.degree                  = k;
     auto body                  = std::make_unique<DeformableBody<2>>(fe, law);
     if (particle.edge_angle > 0)
-      body_meshes::disk_with_edges(
-          body->triangulation(), Point<2>(), 0.5 * d, particle.edge_angle, level);
-    else
-      body_meshes::disk(body->triangulation(), Point<2>(), 0.5 * d, level);
-    if (particle.edge_angle > 0)
       {
+        body_meshes::disk_with_edges(
+            body->triangulation(), Point<2>(), 0.5 * d, particle.edge_angle, level);
         // a geometric mesh towards the edges' singularities: the cells at the 8 edge
         // vertices refined again and again
         std::vector<Point<2>> edges;
@@ -170,6 +167,7 @@ namespace softgrain
         body->setup();
         return body;
       }
+    body_meshes::disk(body->triangulation(), Point<2>(), 0.5 * d, level);
     // local refinement around the points where the disk first touches the walls
     std::vector<Point<2>> touch = {Point<2>(0, -0.5 * d), Point<2>(0, 0.5 * d)};
     if (!particle.plates)
