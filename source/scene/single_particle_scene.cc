@@ -1,4 +1,5 @@
 #include <softgrain/analysis/bulk_modulus_models.h>
+#include <softgrain/analysis/contact_edge.h>
 #include <softgrain/analysis/granular_stress.h>
 #include <softgrain/analysis/hertz_pressure.h>
 #include <softgrain/analysis/richardson_extrapolation.h>
@@ -219,59 +220,19 @@ namespace softgrain
       return hertz_pressure(curve, x, traction, fx / f, P, a);
     }
 
-    /// The reference angle, from each wall's touching point, at which the contact
-    /// ends: between the farthest loaded node and the first free one, where the gap
-    /// of the next two free nodes extrapolates to zero with the 3/2 power of a
-    /// Signorini edge (g ~ (s - s*)^(3/2)); the mean over the 8 edges [rad], 0 if
-    /// none was found.
+    /// contact_edge_angle (analysis/contact_edge) of the disk against the box
     double
     contact_edge_angle(const MoreauJeanIntegrator &integrator, const BoxWalls &walls)
     {
-      const BoundaryCurve &curve = integrator.boundary_curve();
-      double               sum   = 0;
-      unsigned int         edges = 0;
-      for (unsigned int w = 0; w < 4; ++w)
-        {
-          const RigidWall  &wall  = walls.walls()[w];
-          const double      omega = std::atan2(-wall.normal[1], -wall.normal[0]);
-          std::vector<bool> loaded(curve.n_nodes(), false);
-          for (const auto &contact : integrator.contacts())
-            if (contact.wall == int(w) && contact.force(0) > 0)
-              loaded[contact.node] = true;
-          for (const int side : {-1, 1})
-            {
-              // (angle from the touching point, gap) of this side's nodes
-              double                                 s_loaded = -1;
-              std::vector<std::pair<double, double>> free;
-              for (unsigned int a = 0; a < curve.n_nodes(); ++a)
-                {
-                  const Point<2> &X = curve.reference_position(a);
-                  const double    delta =
-                      std::remainder(std::atan2(X[1], X[0]) - omega, 2 * M_PI);
-                  if (side * delta < 0 || std::abs(delta) > M_PI / 4)
-                    continue;
-                  if (loaded[a])
-                    s_loaded = std::max(s_loaded, std::abs(delta));
-                  else
-                    free.emplace_back(std::abs(delta),
-                                      wall.gap(integrator.node_position(a)));
-                }
-              if (s_loaded < 0)
-                continue;
-              std::sort(free.begin(), free.end());
-              const auto first = std::find_if(free.begin(), free.end(), [&](auto &f) {
-                return f.first > s_loaded;
-              });
-              if (free.end() - first < 2 || !(first->second > 0) ||
-                  !(first[1].second > first->second))
-                continue;
-              const double rho = std::pow(first->second / first[1].second, 2.0 / 3.0);
-              const double s   = (first->first - rho * first[1].first) / (1 - rho);
-              sum += std::clamp(s, s_loaded, first->first);
-              ++edges;
-            }
-        }
-      return edges > 0 ? sum / edges : 0;
+      const BoundaryCurve  &curve = integrator.boundary_curve();
+      std::vector<Point<2>> x(curve.n_nodes());
+      for (unsigned int a = 0; a < x.size(); ++a)
+        x[a] = integrator.node_position(a);
+      std::vector<unsigned int> loaded(curve.n_nodes(), 0);
+      for (const auto &contact : integrator.contacts())
+        if (contact.wall >= 0 && contact.force(0) > 0)
+          loaded[contact.node] |= 1u << contact.wall;
+      return softgrain::contact_edge_angle(curve, x, walls.walls(), loaded);
     }
   } // namespace
 
@@ -413,18 +374,16 @@ namespace softgrain
     // per degree, from its three finest consecutive refinements: the observed order and
     // the limit; the error is taken against the limit of the highest degree that has
     // one, else against the finest case (the most DoFs)
-    std::map<unsigned int, RichardsonExtrapolation> limits;
+    std::map<unsigned int, std::map<unsigned int, double>> by_degree;
     for (const auto &run : runs)
+      by_degree[run.degree][run.refinement] = run.levels.back().P_over_E;
+    std::map<unsigned int, RichardsonExtrapolation> limits;
+    for (auto &[k, P] : by_degree)
       {
-        std::map<unsigned int, double> by_refinement;
-        for (const auto &other : runs)
-          if (other.degree == run.degree)
-            by_refinement[other.refinement] = other.levels.back().P_over_E;
-        const unsigned int r = by_refinement.rbegin()->first;
-        if (r >= 2 && by_refinement.count(r - 1) && by_refinement.count(r - 2))
-          if (const auto e = richardson_extrapolation(
-                  by_refinement[r - 2], by_refinement[r - 1], by_refinement[r]))
-            limits[run.degree] = *e;
+        const unsigned int r = P.rbegin()->first;
+        if (r >= 2 && P.count(r - 1) && P.count(r - 2))
+          if (const auto e = richardson_extrapolation(P[r - 2], P[r - 1], P[r]))
+            limits[k] = *e;
       }
     const bool   extrapolated = !limits.empty();
     const double reference =
