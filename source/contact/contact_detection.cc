@@ -144,13 +144,13 @@ namespace softgrain
                   c.gap0           = g + h * (1 - settings.theta) * rate;
                   c.mu             = walls[w].friction;
                   c.n_terms        = 1;
-                  c.terms[0]       = {b, a, 1.0};
+                  c.terms[0]       = {b, a, 1.0, {}};
                   if (mortar)
                     {
                       c.contact.weight = row.weight;
                       c.n_terms        = 0;
                       for (const auto &[node, coefficient] : row.slave)
-                        c.terms[c.n_terms++] = {b, node, coefficient};
+                        c.terms[c.n_terms++] = {b, node, coefficient, {}};
                     }
                   candidates.push_back(c);
                 }
@@ -228,9 +228,9 @@ namespace softgrain
           c.contact.normal  = p.normal;
           c.mu              = settings.body_contact.friction;
           c.n_terms         = 1 + n_master;
-          c.terms[0]        = {i, a, 1.0};
+          c.terms[0]        = {i, a, 1.0, {}};
           for (unsigned int k = 0; k < n_master; ++k)
-            c.terms[1 + k] = {j, master[k], -p.weights[k]};
+            c.terms[1 + k] = {j, master[k], -p.weights[k], {}};
           c.gap0 = p.gap + h * (1 - settings.theta) * (p.normal * v_rel);
           candidates.push_back(c);
         };
@@ -322,35 +322,37 @@ namespace softgrain
         const MortarRow row = mortar_row(slave, xs, a, master, xm, faces);
         if (row.empty())
           continue;
-        Tensor<1, 2> v_rel;
-        for (const auto &[b, coefficient] : row.slave)
-          v_rel += coefficient * bodies[i].velocity[b];
-        for (const auto &[b, coefficient] : row.master)
-          v_rel -= coefficient * bodies[j].velocity[b];
-        if (!must && row.gap >= alert + 2 * h * std::max(-(row.normal * v_rel), 0.0))
+        // the rate of the weighted gap
+        double rate = 0;
+        for (const auto &[b, d] : row.slave_normals)
+          rate += d * bodies[i].velocity[b];
+        for (const auto &[b, m] : row.master_normals)
+          rate -= m * bodies[j].velocity[b];
+        if (!must && row.gap >= alert + 2 * h * std::max(-rate, 0.0))
           continue;
-        if (row.slave.size() + row.master.size() > ContactCandidate::max_terms)
+        const std::size_t n_terms = row.slave_normals.size() + row.master_normals.size();
+        if (n_terms > ContactCandidate::max_terms)
           throw std::runtime_error(
               "mortar contact: the row of node " + std::to_string(a) + " of body " +
-              std::to_string(i) + " has " +
-              std::to_string(row.slave.size() + row.master.size()) +
+              std::to_string(i) + " has " + std::to_string(n_terms) +
               " nodes, more than " + std::to_string(ContactCandidate::max_terms) +
               " (a master mesh much finer than the slave's)");
         ContactCandidate c;
-        c.contact.body    = i;
-        c.contact.node    = a;
-        c.contact.wall    = -1;
-        c.contact.other   = j;
-        c.contact.segment = 0; // one row per slave node and master body
-        c.contact.normal  = row.normal;
-        c.contact.weight  = row.weight;
-        c.mu              = settings.body_contact.friction;
-        c.n_terms         = 0;
-        for (const auto &[b, coefficient] : row.slave)
-          c.terms[c.n_terms++] = {i, b, coefficient};
-        for (const auto &[b, coefficient] : row.master)
-          c.terms[c.n_terms++] = {j, b, -coefficient};
-        c.gap0 = row.gap + h * (1 - settings.theta) * (row.normal * v_rel);
+        c.contact.body      = i;
+        c.contact.node      = a;
+        c.contact.wall      = -1;
+        c.contact.other     = j;
+        c.contact.segment   = 0; // one row per slave node and master body
+        c.contact.normal    = row.normal;
+        c.contact.weight    = row.weight;
+        c.mu                = settings.body_contact.friction;
+        c.pointwise_normals = true;
+        c.n_terms           = 0;
+        for (const auto &[b, d] : row.slave_normals)
+          c.terms[c.n_terms++] = {i, b, 1.0, d};
+        for (const auto &[b, m] : row.master_normals)
+          c.terms[c.n_terms++] = {j, b, -1.0, m};
+        c.gap0 = row.gap + h * (1 - settings.theta) * rate;
         candidates.push_back(c);
       }
   }

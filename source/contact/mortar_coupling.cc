@@ -7,12 +7,16 @@ namespace softgrain
 {
   namespace
   {
-    using Terms = std::vector<std::pair<unsigned int, double>>;
+    using Terms       = std::vector<std::pair<unsigned int, double>>;
+    using VectorTerms = std::vector<std::pair<unsigned int, Tensor<1, 2>>>;
 
     /// adds @p value to the entry of @p node (a row has a few dozen at most: a short
     /// list, not a map, on the detection's path)
+    template <typename Value>
     void
-    add_to(Terms &terms, const unsigned int node, const double value)
+    add_to(std::vector<std::pair<unsigned int, Value>> &terms,
+           const unsigned int                           node,
+           const Value                                 &value)
     {
       for (auto &term : terms)
         if (term.first == node)
@@ -24,8 +28,9 @@ namespace softgrain
     }
 
     /// the entries by node, as the rows list them
+    template <typename Value>
     void
-    sort_by_node(Terms &terms)
+    sort_by_node(std::vector<std::pair<unsigned int, Value>> &terms)
     {
       std::sort(terms.begin(), terms.end(), [](const auto &a, const auto &b) {
         return a.first < b.first;
@@ -70,7 +75,7 @@ namespace softgrain
              const std::vector<unsigned int> &master_faces)
   {
     const unsigned int ks = slave.degree(), km = master.degree();
-    Terms              D, M;
+    VectorTerms        D, M;
     Tensor<1, 2>       normal_sum;
     double             w = 0;
     double             N[8], dN[8], Nm[8], psi_s[8];
@@ -117,36 +122,36 @@ namespace softgrain
                 if (slave.normal(f, xi, xs) * n_m > -MortarRow::facing_cosine)
                   continue;
                 master.shape(eta, Nm, nullptr);
-                const double psi = psi_s[local] * dS;
+                const double       psi   = psi_s[local] * dS;
+                const Tensor<1, 2> psi_n = psi * n_m;
                 for (unsigned int i = 0; i <= ks; ++i)
-                  add_to(D, slave.face(f)[i], psi * N[i]);
+                  add_to(D, slave.face(f)[i], Tensor<1, 2>(N[i] * psi_n));
                 for (unsigned int i = 0; i <= km; ++i)
-                  add_to(M, master.face(face)[i], psi * Nm[i]);
-                normal_sum += psi * n_m;
+                  add_to(M, master.face(face)[i], Tensor<1, 2>(Nm[i] * psi_n));
+                normal_sum += psi_n;
                 w += psi;
               }
           }
       }
     sort_by_node(D);
     sort_by_node(M);
-    MortarRow row;
-    if (!(w > 0) || normal_sum.norm() == 0)
+    MortarRow    row;
+    const double s = normal_sum.norm();
+    if (!(w > 0) || s == 0)
       return row; // no facing point: no row
-    row.normal = normal_sum / normal_sum.norm();
-    row.weight = w;
-    Tensor<1, 2> difference;
+    row.normal = normal_sum / s;
+    row.weight = s;
     for (const auto &[b, value] : D)
       {
-        row.slave.emplace_back(b, value / w);
-        difference += (value / w) * xs[b];
+        row.slave_normals.emplace_back(b, value / s);
+        row.gap += (value / s) * xs[b];
       }
     for (const auto &[c, value] : M)
-      if (value != 0)
+      if (value.norm_square() != 0)
         {
-          row.master.emplace_back(c, value / w);
-          difference -= (value / w) * xm[c];
+          row.master_normals.emplace_back(c, value / s);
+          row.gap -= (value / s) * xm[c];
         }
-    row.gap = row.normal * difference;
     return row;
   }
 } // namespace softgrain

@@ -133,20 +133,20 @@ namespace softgrain
     const unsigned int *position = block_position[b].data();
     for (std::size_t ea = 0; ea < entries[b].size(); ++ea)
       {
-        const auto [ca, ka]                  = entries[b][ea];
-        const ContactCandidate &A            = candidates[ca];
-        const Tensor<1, 2>      na           = A.contact.normal, ta({-na[1], na[0]});
-        const auto             &dof          = (*body.boundary)[A.terms[ka].node].dofs;
-        const unsigned int     *row_position = position + entry_local[b][ea] * n_local;
-        double                 *row_n        = W_values.data() + W_outer[2 * ca];
-        double                 *row_t        = W_values.data() + W_outer[2 * ca + 1];
+        const auto [ca, ka]              = entries[b][ea];
+        const ContactCandidate &A        = candidates[ca];
+        const auto [na, ta]              = A.term_directions(ka);
+        const auto         &dof          = (*body.boundary)[A.terms[ka].node].dofs;
+        const unsigned int *row_position = position + entry_local[b][ea] * n_local;
+        double             *row_n        = W_values.data() + W_outer[2 * ca];
+        double             *row_t        = W_values.data() + W_outer[2 * ca + 1];
         for (std::size_t eb = 0; eb < entries[b].size(); ++eb)
           {
-            const auto [cb, kb]        = entries[b][eb];
-            const ContactCandidate &B  = candidates[cb];
-            const Tensor<1, 2>      nb = B.contact.normal, tb({-nb[1], nb[0]});
-            const unsigned int      s  = slots[b][B.terms[kb].node];
-            Tensor<2, 2>            C;
+            const auto [cb, kb]       = entries[b][eb];
+            const ContactCandidate &B = candidates[cb];
+            const auto [nb, tb]       = B.term_directions(kb);
+            const unsigned int s      = slots[b][B.terms[kb].node];
+            Tensor<2, 2>       C;
             for (unsigned int i = 0; i < 2; ++i)
               for (unsigned int j = 0; j < 2; ++j)
                 C[i][j] = (*body.columns)(dof[i], 2 * s + j);
@@ -173,19 +173,17 @@ namespace softgrain
     for (unsigned int c = 0; c < nc; ++c)
       {
         const ContactCandidate &cc = candidates[c];
-        const Tensor<1, 2>      n  = cc.contact.normal, t({-n[1], n[0]});
-        Tensor<1, 2>            vf;
-        for (unsigned int k = 0; k < cc.n_terms; ++k)
-          {
-            const BodyIterate &body = bodies[cc.terms[k].body];
-            const auto        &dofs = (*body.boundary)[cc.terms[k].node].dofs;
-            for (unsigned int d = 0; d < 2; ++d)
-              vf[d] += cc.terms[k].coefficient *
-                       ((*body.velocity)(dofs[d]) + (*body.free_correction)(dofs[d]));
-          }
+        const auto [vn, vt]        = cc.normal_and_tangent([&](const ContactTerm &term) {
+          const BodyIterate &body = bodies[term.body];
+          const auto        &dofs = (*body.boundary)[term.node].dofs;
+          Tensor<1, 2>       v;
+          for (unsigned int d = 0; d < 2; ++d)
+            v[d] = (*body.velocity)(dofs[d]) + (*body.free_correction)(dofs[d]);
+          return v;
+        });
         const double wall_part = cc.contact.wall >= 0 ? wall_free[cc.contact.wall] : 0.0;
-        problem.q(2 * c)       = n * vf - wall_part + cc.gap0 / step_scale;
-        problem.q(2 * c + 1)   = t * vf;
+        problem.q(2 * c)       = vn - wall_part + cc.gap0 / step_scale;
+        problem.q(2 * c + 1)   = vt;
         problem.mu(c)          = cc.mu;
         q_without_walls +=
             std::pow(problem.q(2 * c) + wall_part, 2) + std::pow(problem.q(2 * c + 1), 2);
@@ -214,11 +212,13 @@ namespace softgrain
     for (unsigned int c = 0; c < candidates.size(); ++c)
       {
         const ContactCandidate &cc = candidates[c];
-        const Tensor<1, 2>      n  = cc.contact.normal, t({-n[1], n[0]});
-        const Tensor<1, 2>      f  = r(2 * c) * n + r(2 * c + 1) * t;
         for (unsigned int k = 0; k < cc.n_terms; ++k)
-          impulses[cc.terms[k].body].emplace_back(cc.terms[k].node,
-                                                  cc.terms[k].coefficient * f);
+          {
+            const auto [n, t] = cc.term_directions(k);
+            impulses[cc.terms[k].body].emplace_back(
+                cc.terms[k].node,
+                cc.terms[k].coefficient * (r(2 * c) * n + r(2 * c + 1) * t));
+          }
         if (cc.contact.wall >= 0)
           wall_velocity[cc.contact.wall] -= wall_compliance[cc.contact.wall] * r(2 * c);
       }

@@ -194,11 +194,10 @@ namespace softgrain
         for (auto c : at_end)
           if (c.contact.wall < 0)
             {
-              Tensor<1, 2> v_rel;
-              for (unsigned int k = 0; k < c.n_terms; ++k)
-                v_rel += c.terms[k].coefficient *
-                         bodies[c.terms[k].body]->node_velocity(c.terms[k].node);
-              c.gap0 -= h * settings.theta * (c.contact.normal * v_rel);
+              const double v_n = c.normal_and_tangent([&](const ContactTerm &term) {
+                                    return bodies[term.body]->node_velocity(term.node);
+                                  }).first;
+              c.gap0 -= h * settings.theta * v_n;
               at_end_linearised.push_back(c);
             }
         merge_by_key(relinearised, at_end_linearised);
@@ -400,12 +399,10 @@ namespace softgrain
           }
         else
           {
-            Tensor<1, 2> x;
-            for (unsigned int k = 0; k < cc.n_terms; ++k)
-              x += cc.terms[k].coefficient *
-                   bodies[cc.terms[k].body]->position(cc.terms[k].node);
-            // x = node - segment point; the normal's origin is the segment
-            contact.gap = contact.normal * x;
+            // sum_k c_k x_k = node - segment point; the normal's origin is the segment
+            contact.gap = cc.normal_and_tangent([&](const ContactTerm &term) {
+                              return Tensor<1, 2>(bodies[term.body]->position(term.node));
+                            }).first;
           }
         if (-contact.gap > report.max_penetration)
           {

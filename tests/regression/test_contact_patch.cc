@@ -1,11 +1,16 @@
-// The contact patch test: two blocks with a non-matching interface, stacked between a
-// fixed bottom plate and a pressure-driven top plate (all frictionless), must end in
-// the homogeneous state of uniaxial stress sigma_yy = -P, which the Q_k space holds
-// exactly. The interface then has to pass the uniform pressure as the consistent
-// nodal forces of each side. The mortar rows do this to solver precision: uniform
-// multipliers and affine displacements. Node-to-segment does not: its nodal forces
-// are not those of a uniform traction on the other side's faces, with one pass or
-// two.
+// The contact patch tests: two blocks with a non-matching interface, all contacts
+// frictionless, must end in a homogeneous state that the Q_k space holds exactly.
+// The interface then has to pass the uniform pressure as the consistent nodal forces
+// of each side.
+// - Straight: the blocks are stacked between a fixed bottom plate and a
+//   pressure-driven top plate: uniaxial stress sigma_yy = -P.
+// - Curved: the interface is the parabola y = 1 + c (x - 1)^2, which Q_k (k >= 2)
+//   holds exactly, and the blocks sit in a box of two fixed and two pressure-driven
+//   walls: hydrostatic stress, whose traction -P n is normal on any curve (uniaxial
+//   stress would need friction there).
+// The mortar rows do this to solver precision: uniform multipliers and affine
+// displacements. Node-to-segment does not: its nodal forces are not those of a
+// uniform traction on the other side's faces, with one pass or two.
 #include <softgrain/body/deformable_body.h>
 #include <softgrain/contact/contact_discretisation.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
@@ -13,6 +18,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold.h>
 
 #include <Eigen/Dense>
 
@@ -69,36 +76,114 @@ namespace
     return {residual.rowwise().norm().maxCoeff(), coefficients(0, 0)};
   }
 
+  /// A block of [0, 2] x [bottom, top] whose edge at y = 1 is raised to the parabola
+  /// 1 + c (x - 1)^2, the other edge kept: (X, Y) -> (X, Y + f(X) (Y - far) / (1 -
+  /// far)), f(X) = c (X - 1)^2, on every cell and face. In this chart the support
+  /// points of a face are spaced affinely in x, so both sides' Q_k curves (k >= 2)
+  /// are the parabola itself and their parameters are affine in each other.
+  class RaisedEdge : public ChartManifold<2>
+  {
+  public:
+    RaisedEdge(const double c_, const double far_)
+        : c(c_)
+        , far(far_)
+    {
+    }
+    std::unique_ptr<Manifold<2>>
+    clone() const override
+    {
+      return std::make_unique<RaisedEdge>(c, far);
+    }
+    Point<2>
+    push_forward(const Point<2> &X) const override
+    {
+      return {X[0], X[1] + f(X[0]) * (X[1] - far) / (1 - far)};
+    }
+    Point<2>
+    pull_back(const Point<2> &x) const override
+    {
+      // y - far = (Y - far) (1 + f / (1 - far))
+      return {x[0], far + (x[1] - far) / (1 + f(x[0]) / (1 - far))};
+    }
+
+  private:
+    double
+    f(const double X) const
+    {
+      return c * (X - 1) * (X - 1);
+    }
+    double c, far;
+  };
+
+  /// a block whose edge y = 1 is raised by c (x - 1)^2 (c = 0: straight)
+  void
+  make_block(Triangulation<2>  &triangulation,
+             const unsigned int cells_along,
+             const double       bottom,
+             const double       top,
+             const double       c)
+  {
+    GridGenerator::subdivided_hyper_rectangle(
+        triangulation, {cells_along, 2}, Point<2>(0, bottom), Point<2>(2, top));
+    if (c == 0)
+      return;
+    const RaisedEdge chart(c, bottom == 1 ? top : bottom);
+    GridTools::transform(
+        [&](const Point<2> &X) {
+          return chart.push_forward(X);
+        },
+        triangulation);
+    triangulation.set_all_manifold_ids(0);
+    triangulation.set_manifold(0, chart);
+  }
+
+  /// a frictionless wall of inward normal @p n at @p position, fixed or
+  /// pressure-driven
+  RigidWall
+  patch_wall(const Tensor<1, 2> &n, const double position, const double pressure = 0)
+  {
+    RigidWall wall;
+    wall.normal   = n;
+    wall.position = position;
+    if (pressure > 0)
+      {
+        wall.mode     = RigidWall::Mode::pressure;
+        wall.pressure = pressure;
+        wall.length   = 2;
+        wall.mass     = 1;
+      }
+    return wall;
+  }
+
+  /// @p curvature c = 0: the straight interface under uniaxial stress; c > 0: the
+  /// parabola under hydrostatic stress
   PatchResult
   run_patch(const unsigned int                  degree,
             const ContactDiscretisation::Method method,
             const bool                          two_passes,
-            const bool                          linear_multipliers = false)
+            const bool                          linear_multipliers = false,
+            const double                        curvature          = 0)
   {
     FiniteElementParameters fe;
     fe.formulation        = Formulation::displacement;
     fe.degree             = degree;
     const auto        law = NeoHookeanPlaneStrain::from_young_poisson(1.0, 0.3);
     DeformableBody<2> lower(fe, law), upper(fe, law);
-    // 3 cells against 4 along the interface y = 1: no node of one side faces one of
-    // the other but the two ends
-    GridGenerator::subdivided_hyper_rectangle(
-        lower.triangulation(), {3, 2}, Point<2>(0, 0), Point<2>(2, 1));
-    GridGenerator::subdivided_hyper_rectangle(
-        upper.triangulation(), {4, 2}, Point<2>(0, 1), Point<2>(2, 2));
+    // 3 cells against 4 along the interface: no node of one side faces one of the
+    // other but the two ends
+    make_block(lower.triangulation(), 3, 0, 1, curvature);
+    make_block(upper.triangulation(), 4, 1, 2, curvature);
     lower.setup();
     upper.setup();
 
-    const double           P = 0.01;
-    std::vector<RigidWall> walls(2);
-    walls[0].normal   = Tensor<1, 2>({0, 1});
-    walls[0].position = 0;
-    walls[1].normal   = Tensor<1, 2>({0, -1});
-    walls[1].position = -2;
-    walls[1].mode     = RigidWall::Mode::pressure;
-    walls[1].pressure = P;
-    walls[1].length   = 2;
-    walls[1].mass     = 1;
+    const double           P     = 0.01;
+    std::vector<RigidWall> walls = {patch_wall(Tensor<1, 2>({0, 1}), 0),
+                                    patch_wall(Tensor<1, 2>({0, -1}), -2, P)};
+    if (curvature > 0)
+      {
+        walls.push_back(patch_wall(Tensor<1, 2>({1, 0}), 0));
+        walls.push_back(patch_wall(Tensor<1, 2>({-1, 0}), -2, P));
+      }
 
     MoreauJeanIntegrator::Parameters parameters;
     parameters.theta            = 1;
@@ -136,10 +221,6 @@ namespace
     double       lowest = 1e300, highest = -1e300, sum = 0;
     unsigned int n = 0;
     for (const auto &c : integrator.contacts())
-      std::cout << "  candidate body " << c.body << " node " << c.node << " wall "
-                << c.wall << " x " << integrator.node_position(c.node, c.body) << " r "
-                << c.force.transpose() << " gap " << c.gap << std::endl;
-    for (const auto &c : integrator.contacts())
       if (c.wall < 0 && c.force(0) > 0)
         {
           const double traction =
@@ -158,6 +239,8 @@ namespace
     result.stretch                = F_upper;
     return result;
   }
+
+  constexpr double interface_curvature = 0.25; ///< c of y = 1 + c (x - 1)^2 [1/m]
 } // namespace
 
 TEST(ContactPatch, MortarPassesUniformPressureAcrossNonMatchingInterface)
@@ -192,6 +275,46 @@ TEST(ContactPatch, NodeToSegmentFailsIt)
                 << ", Q2: traction spread " << r.multiplier_spread
                 << ", largest distance from an affine map " << r.affine_residual
                 << std::endl;
+      ASSERT_TRUE(r.converged);
+      EXPECT_GT(r.affine_residual, 1e-4);
+      EXPECT_GT(r.multiplier_spread, 0.1);
+    }
+}
+
+// The parabola y = 1 + c (x - 1)^2 with c = 0.25 (slope 0.5 at the walls), 3 against 4
+// faces, under hydrostatic pressure: the multipliers act along the master's normal
+// under each quadrature point, so the uniform pressure passes the curve itself.
+TEST(ContactPatch, MortarPassesUniformPressureAcrossCurvedNonMatchingInterface)
+{
+  for (const bool linear : {false, true})
+    for (const unsigned int k : {2u, 3u, 4u})
+      {
+        const PatchResult r = run_patch(
+            k, ContactDiscretisation::Method::mortar, false, linear, interface_curvature);
+        std::cout << "curved interface, mortar, " << (linear ? "linear" : "standard")
+                  << " multipliers, Q" << k << ": traction spread " << r.multiplier_spread
+                  << ", largest distance from an affine map " << r.affine_residual
+                  << ", F_xx - 1 = " << r.stretch - 1 << std::endl;
+        ASSERT_TRUE(r.converged);
+        EXPECT_LT(r.multiplier_spread, 1e-7);
+        EXPECT_LT(r.affine_residual, 1e-10);
+        EXPECT_LT(r.stretch - 1, -1e-3); // hydrostatic: the blocks did shrink
+      }
+}
+
+TEST(ContactPatch, NodeToSegmentFailsItOnTheCurvedInterface)
+{
+  for (const bool two_passes : {false, true})
+    {
+      const PatchResult r = run_patch(2,
+                                      ContactDiscretisation::Method::node_to_segment,
+                                      two_passes,
+                                      false,
+                                      interface_curvature);
+      std::cout << "curved interface, node to segment, "
+                << (two_passes ? "two passes" : "one pass") << ", Q2: traction spread "
+                << r.multiplier_spread << ", largest distance from an affine map "
+                << r.affine_residual << std::endl;
       ASSERT_TRUE(r.converged);
       EXPECT_GT(r.affine_residual, 1e-4);
       EXPECT_GT(r.multiplier_spread, 0.1);

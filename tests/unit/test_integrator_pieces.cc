@@ -1089,13 +1089,29 @@ TEST(ContactCondensation, ProblemIsTheDenseCondensedSystem)
       cc.terms[k] = terms[k];
     return cc;
   };
-  const std::vector<ContactCandidate> candidates = {
-      make(0, 2, 0, walls[0].normal, 0.01, 0.2, {{0, 2, 1}}),
-      make(0, 5, 0, walls[0].normal, -0.002, 0.2, {{0, 5, 1}}),
-      make(0, 9, -1, unit(1.1), 0.004, 0.4, {{0, 9, 1}, {1, 3, -0.7}, {1, 4, -0.3}}),
-      make(1, 4, -1, unit(2.5), -0.001, 0, {{1, 4, 1}, {0, 5, -0.4}, {0, 6, -0.6}}),
-      make(1, 10, 1, walls[1].normal, 0.02, 0.1, {{1, 10, 1}})};
-  const unsigned int nc = candidates.size();
+  // the fourth is a mortar row against a curved master: each term along its own
+  // normal, the master's summing to the slave's (action and reaction)
+  const Tensor<1, 2>            n4 = unit(2.5), m5 = 0.4 * unit(2.3), m6 = n4 - m5;
+  std::vector<ContactCandidate> candidates = {
+      make(0, 2, 0, walls[0].normal, 0.01, 0.2, {{0, 2, 1, {}}}),
+      make(0, 5, 0, walls[0].normal, -0.002, 0.2, {{0, 5, 1, {}}}),
+      make(0,
+           9,
+           -1,
+           unit(1.1),
+           0.004,
+           0.4,
+           {{0, 9, 1, {}}, {1, 3, -0.7, {}}, {1, 4, -0.3, {}}}),
+      make(1,
+           4,
+           -1,
+           unit(2.5),
+           -0.001,
+           0,
+           {{1, 4, 1, n4}, {0, 5, -1, m5}, {0, 6, -1, m6}}),
+      make(1, 10, 1, walls[1].normal, 0.02, 0.1, {{1, 10, 1, {}}})};
+  candidates[3].pointwise_normals = true;
+  const unsigned int nc           = candidates.size();
 
   const ContactCondensation condensation(candidates,
                                          {static_cast<unsigned int>(boundary0.size()),
@@ -1131,10 +1147,13 @@ TEST(ContactCondensation, ProblemIsTheDenseCondensedSystem)
     }
   for (unsigned int i = 0; i < nc; ++i)
     {
-      const Tensor<1, 2> n = candidates[i].contact.normal, t({-n[1], n[0]});
       for (unsigned int k = 0; k < candidates[i].n_terms; ++k)
         {
           const ContactTerm &term = candidates[i].terms[k];
+          const Tensor<1, 2> n    = candidates[i].pointwise_normals
+                                        ? term.normal
+                                        : candidates[i].contact.normal;
+          const Tensor<1, 2> t({-n[1], n[0]});
           for (unsigned int d = 0; d < 2; ++d)
             {
               const auto dof = (*boundaries[term.body])[term.node].dofs[d];

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace softgrain
@@ -40,6 +41,11 @@ namespace softgrain
   {
     unsigned int body = 0, node = 0;
     double       coefficient = 0;
+    /// with ContactCandidate::pointwise_normals: the term's own direction n_k (not a
+    /// unit vector), so that the contact's normal velocity is sum_k c_k n_k . v_k and
+    /// its tangential one sum_k c_k t_k . v_k, t_k = n_k turned by +90 degrees;
+    /// otherwise unused: every term moves along the contact's normal
+    Tensor<1, 2> normal;
   };
 
   /// A contact found by the detection at the start of a step, with its linearised gap
@@ -51,11 +57,50 @@ namespace softgrain
     /// nodes of a node's faces and the master nodes of the faces they face
     static constexpr unsigned int max_terms = 24;
 
-    Contact     contact;
-    double      gap0    = 0; ///< g + h (1 - theta) dg/dt at the start: the gap offset [m]
-    double      mu      = 0; ///< Coulomb coefficient [-]
-    unsigned    n_terms = 0;
+    Contact contact;
+    double  gap0 = 0; ///< g + h (1 - theta) dg/dt at the start: the gap offset [m]
+    double  mu   = 0; ///< Coulomb coefficient [-]
+    /// whether the terms carry their own normals (a mortar row against a curved
+    /// master: the master normal under each quadrature point, so that a uniform
+    /// multiplier is a uniform pressure on the curve, not on its chords)
+    bool        pointwise_normals = false;
+    unsigned    n_terms           = 0;
     ContactTerm terms[max_terms];
+
+    /// The normal and tangential parts of sum_k c_k y_k, for a node quantity
+    /// y_k = @p value(terms[k]) (a velocity or a position), each term along its own
+    /// normal where pointwise_normals is set. (Without it the sum comes first, in the
+    /// same order of operations as ever, so that node-to-segment runs do not change.)
+    template <typename NodeValue>
+    std::pair<double, double>
+    normal_and_tangent(const NodeValue &value) const
+    {
+      const Tensor<1, 2> &n = contact.normal;
+      if (!pointwise_normals)
+        {
+          Tensor<1, 2> y;
+          for (unsigned int k = 0; k < n_terms; ++k)
+            y += terms[k].coefficient * value(terms[k]);
+          return {n * y, n[0] * y[1] - n[1] * y[0]};
+        }
+      double yn = 0, yt = 0;
+      for (unsigned int k = 0; k < n_terms; ++k)
+        {
+          const Tensor<1, 2>  y  = terms[k].coefficient * value(terms[k]);
+          const Tensor<1, 2> &nk = terms[k].normal;
+          yn += nk * y;
+          yt += nk[0] * y[1] - nk[1] * y[0];
+        }
+      return {yn, yt};
+    }
+
+    /// the directions (normal, tangent) of term @p k
+    std::pair<Tensor<1, 2>, Tensor<1, 2>>
+    term_directions(const unsigned int k) const
+    {
+      const Tensor<1, 2> &n = pointwise_normals ? terms[k].normal : contact.normal;
+      return {n, Tensor<1, 2>({-n[1], n[0]})};
+    }
   };
 
   /// What identifies a contact from one step to the next (its warm start): the node,
