@@ -254,7 +254,9 @@ main(int argc, char **argv)
       prm.parse_input("prm/single_particle.prm", "", false, false);
       prm.parse_input_from_string(
           "subsection Pressure programme\n set Number of levels = " +
-          std::to_string(n_levels) + "\nend\n");
+          std::to_string(n_levels) +
+          "\nend\n"
+          "subsection Single particle\n set Boundary refinements = 0\nend\n");
       SingleParticleScene scene(prm, nullptr);
       try
         {

@@ -54,6 +54,15 @@ namespace softgrain
         "Cells whose centre is closer than this fraction of d to an initial "
         "contact point are refined, radius halved each time [-].");
     prm.declare_entry(
+        "Boundary refinements",
+        "0",
+        Patterns::Integer(0, 6),
+        "Extra refinements, after all others, of every cell with a face on the "
+        "boundary: a graded layer whose boundary faces are 2^m times shorter, so that "
+        "the contact edges, wherever they travel during a compression, lie on a fine "
+        "boundary mesh (the pressure-controlled P(phi) then converges without the "
+        "level-to-level alternation of a coarse one) [-].");
+    prm.declare_entry(
         "Contact edge angle",
         "0",
         Patterns::Double(0, 40),
@@ -83,14 +92,15 @@ namespace softgrain
   SingleParticleScene::Parameters::parse(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Single particle");
-    diameter            = prm.get_double("Diameter");
-    box_ratio           = prm.get_double("Box side over diameter");
-    target_phi          = prm.get_double("Target solid fraction");
-    plates              = prm.get("Configuration") == "plates";
-    contact_refinements = prm.get_integer("Contact refinements");
-    contact_radius      = prm.get_double("Contact refinement radius");
-    edge_angle          = prm.get_double("Contact edge angle") * M_PI / 180;
-    study_refines_edges = prm.get("Study refines") == "contact edges";
+    diameter             = prm.get_double("Diameter");
+    box_ratio            = prm.get_double("Box side over diameter");
+    target_phi           = prm.get_double("Target solid fraction");
+    plates               = prm.get("Configuration") == "plates";
+    contact_refinements  = prm.get_integer("Contact refinements");
+    contact_radius       = prm.get_double("Contact refinement radius");
+    boundary_refinements = prm.get_integer("Boundary refinements");
+    edge_angle           = prm.get_double("Contact edge angle") * M_PI / 180;
+    study_refines_edges  = prm.get("Study refines") == "contact edges";
     prm.leave_subsection();
   }
 
@@ -133,6 +143,24 @@ namespace softgrain
       check(k, particle.study_refines_edges ? common.mesh.refinement : r);
   }
 
+  namespace
+  {
+    /// @p m times, every cell with a face on the boundary is refined: the boundary
+    /// faces shrink by 2^m, the hanging nodes stay inside (one level between
+    /// neighbours, as the triangulation smooths it)
+    void
+    refine_boundary_layer(dealii::Triangulation<2> &triangulation, const unsigned int m)
+    {
+      for (unsigned int i = 0; i < m; ++i)
+        {
+          for (const auto &cell : triangulation.active_cell_iterators())
+            if (cell->at_boundary())
+              cell->set_refine_flag();
+          triangulation.execute_coarsening_and_refinement();
+        }
+    }
+  } // namespace
+
   std::unique_ptr<DeformableBody<2>>
   SingleParticleScene::make_disk(const unsigned int           k,
                                  const unsigned int           level,
@@ -165,6 +193,7 @@ namespace softgrain
                     cell->set_refine_flag();
             body->triangulation().execute_coarsening_and_refinement();
           }
+        refine_boundary_layer(body->triangulation(), particle.boundary_refinements);
         body->setup();
         return body;
       }
@@ -185,6 +214,7 @@ namespace softgrain
               cell->set_refine_flag();
         body->triangulation().execute_coarsening_and_refinement();
       }
+    refine_boundary_layer(body->triangulation(), particle.boundary_refinements);
     body->setup();
     return body;
   }
@@ -237,9 +267,11 @@ namespace softgrain
   } // namespace
 
   SingleParticleScene::RunResult
-  SingleParticleScene::run_case(const unsigned int k,
-                                const unsigned int level,
-                                LevelOutput       *files) const
+  SingleParticleScene::run_case(
+      const unsigned int                            k,
+      const unsigned int                            level,
+      LevelOutput                                  *files,
+      const std::function<void(const RunResult &)> &after_level) const
   {
     threads.apply();
     dealii::Timer timer;
@@ -324,6 +356,11 @@ namespace softgrain
         result.levels.push_back(row);
         if (files)
           files->write_vtu(l + 1, {&body});
+        if (after_level)
+          {
+            result.total_seconds = timer.wall_time();
+            after_level(result);
+          }
         if (log)
           {
             const double elapsed = timer.wall_time();
@@ -437,10 +474,21 @@ namespace softgrain
         run_study();
         return;
       }
-    LevelOutput         files(output);
-    const RunResult     run = run_case(common.finite_element.degree,
+    // the results so far after every level: a run that fails at a level keeps the
+    // levels before it (summary.json says how many)
+    LevelOutput     files(output);
+    const RunResult run = run_case(common.finite_element.degree,
                                    common.mesh.refinement,
-                                   common.output.write_vtu ? &files : nullptr);
+                                   common.output.write_vtu ? &files : nullptr,
+                                   [this](const RunResult &so_far) {
+                                     write_results(so_far, false);
+                                   });
+    write_results(run, true); // with the end's contact-edge estimate, and the fit logged
+  }
+
+  void
+  SingleParticleScene::write_results(const RunResult &run, const bool final) const
+  {
     std::vector<double> phi, P;
     for (const auto &row : run.levels)
       {
@@ -482,13 +530,14 @@ namespace softgrain
           shapes.set("y", run.levels[l].shape[a][1]);
         }
     output.write_atomically("shapes.csv", shapes.to_string());
-    write_summary(run, phi, P);
+    write_summary(run, phi, P, final);
   }
 
   void
   SingleParticleScene::write_summary(const RunResult           &run,
                                      const std::vector<double> &phi,
-                                     const std::vector<double> &P) const
+                                     const std::vector<double> &P,
+                                     const bool                 final) const
   {
     const NeoHookeanPlaneStrain law =
         NeoHookeanPlaneStrain::from_parameters(common.material);
@@ -496,6 +545,7 @@ namespace softgrain
     JsonSummary  summary;
     summary.set("phi_p0", run.phi_0);
     summary.set("levels", static_cast<unsigned int>(run.levels.size()));
+    summary.set("complete", final);
     summary.set("final_P_over_E", run.levels.back().P_over_E);
     summary.set("final_phi", run.levels.back().phi);
     if (!particle.plates)
@@ -510,7 +560,7 @@ namespace softgrain
         summary.set("phi_pmax_standard_error", fit.phi_max_error);
         summary.set("fit_R2", fit.r_squared);
         summary.set("fit_converged", fit.converged);
-        if (log)
+        if (log && final)
           *log << "fit: b = " << fit.b << " +- " << fit.b_error
                << ", phi_pmax = " << fit.phi_max << " +- " << fit.phi_max_error
                << ", R^2 = " << fit.r_squared << std::endl;
@@ -523,7 +573,7 @@ namespace softgrain
         max_area_change = std::max(max_area_change, std::abs(row.area_change));
         cuts += row.run.cuts;
       }
-    if (particle.plates)
+    if (particle.plates && final)
       {
         // Hertz (plane strain cylinder): a^2 = 4 P R / (pi E*), E* = E / (1 - nu^2);
         // approach delta = 2 P (1 - nu^2) / (pi E) (2 ln(4 R / a) - 1)

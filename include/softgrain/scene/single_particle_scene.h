@@ -9,6 +9,7 @@
 #include <softgrain/scene/scene.h>
 
 #include <array>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <vector>
@@ -36,7 +37,9 @@ namespace softgrain
       bool         plates              = false;
       unsigned int contact_refinements = 0;
       double       contact_radius      = 0.2; ///< over d
-      double       target_phi          = 0.9; ///< velocity mode
+      /// extra refinements of every cell at the boundary, after all others
+      unsigned int boundary_refinements = 0;
+      double       target_phi           = 0.9; ///< velocity mode
       /// reference angle of the contact edges for the edge-fitted mesh [rad]; 0: the
       /// 5-cell hyper_ball
       double edge_angle = 0;
@@ -89,7 +92,10 @@ namespace softgrain
     /// with 'Study refines = contact edges' the layers of refinement at the contact
     /// edges); VTU per level into @p files if given.
     RunResult
-    run_case(unsigned int k, unsigned int level, LevelOutput *files = nullptr) const;
+    run_case(unsigned int                                  k,
+             unsigned int                                  level,
+             LevelOutput                                  *files       = nullptr,
+             const std::function<void(const RunResult &)> &after_level = {}) const;
 
     const std::vector<double> &
     pressure_levels() const
@@ -108,9 +114,14 @@ namespace softgrain
     void
     run_study() const;
     void
+    write_results(const RunResult &run, bool final) const;
+
+    void
+    /// @p final: the run is complete (else the levels so far of a running case)
     write_summary(const RunResult           &run,
                   const std::vector<double> &phi,
-                  const std::vector<double> &P) const;
+                  const std::vector<double> &P,
+                  bool                       final) const;
 
     OutputDirectory        output;
     ContactSceneParameters common;
