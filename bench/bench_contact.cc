@@ -256,7 +256,7 @@ main(int argc, char **argv)
           "subsection Pressure programme\n set Number of levels = " +
           std::to_string(n_levels) +
           "\nend\n"
-          "subsection Single particle\n set Boundary refinements = 0\nend\n");
+          "subsection Mesh\n set Boundary refinements = 0\nend\n");
       SingleParticleScene scene(prm, nullptr);
       try
         {

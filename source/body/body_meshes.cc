@@ -161,5 +161,17 @@ namespace softgrain
                                                                  : 0);
             }
     }
+
+    void
+    refine_boundary_layer(Triangulation<2> &tria, const unsigned int m)
+    {
+      for (unsigned int i = 0; i < m; ++i)
+        {
+          for (const auto &cell : tria.active_cell_iterators())
+            if (cell->at_boundary())
+              cell->set_refine_flag();
+          tria.execute_coarsening_and_refinement();
+        }
+    }
   } // namespace body_meshes
 } // namespace softgrain

@@ -39,7 +39,8 @@ namespace softgrain
       throw InputError("Walls/Mode must be pressure for Scene = isotropic_compression");
 
     const unsigned int k = common.finite_element.degree, r = common.mesh.refinement;
-    if (MeshParameters::disk_dofs(k, r) * sample_parameters.n_particles >
+    if (MeshParameters::disk_dofs(k, r, common.mesh.boundary_refinements) *
+            sample_parameters.n_particles >
         common.mesh.max_dofs)
       throw InputError("parameter 'Mesh/Global refinement' = " + std::to_string(r) +
                        " with degree " + std::to_string(k) + " and " +
@@ -65,6 +66,8 @@ namespace softgrain
                             disk.centre,
                             0.5 * disk.diameter,
                             common.mesh.refinement);
+          body_meshes::refine_boundary_layer(bodies.back()->triangulation(),
+                                             common.mesh.boundary_refinements);
           bodies.back()->setup();
         }
       return bodies;

@@ -13,6 +13,17 @@ namespace softgrain
                       "2",
                       Patterns::Integer(0, 10),
                       "Uniform refinements of the scene's coarse mesh [-].");
+    prm.declare_entry(
+        "Boundary refinements",
+        "0",
+        Patterns::Integer(0, 6),
+        "Contact scenes: extra refinements, after all others, of every cell of a body "
+        "with a face on its boundary: a graded layer whose boundary faces are 2^m times "
+        "shorter. The contact edges then lie on a fine boundary mesh wherever they "
+        "travel during a compression (the single particle's P(phi) converges without "
+        "the level-to-level alternation of a coarse boundary), and the curved faces "
+        "between contact nodes bulge less past the polygon node-to-segment sees. The "
+        "verification scenes refuse it [-].");
     prm.declare_entry("Maximum DoFs",
                       "2000000",
                       Patterns::Double(1, 1e9),
@@ -26,14 +37,22 @@ namespace softgrain
   MeshParameters::parse(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Mesh");
-    refinement = prm.get_integer("Global refinement");
-    max_dofs   = prm.get_double("Maximum DoFs");
+    refinement           = prm.get_integer("Global refinement");
+    boundary_refinements = prm.get_integer("Boundary refinements");
+    max_dofs             = prm.get_double("Maximum DoFs");
     prm.leave_subsection();
   }
 
   double
-  MeshParameters::disk_dofs(const unsigned int k, const unsigned int refinements)
+  MeshParameters::disk_dofs(const unsigned int k,
+                            const unsigned int refinements,
+                            const unsigned int boundary_layer)
   {
-    return 2.0 * std::pow(k * std::sqrt(5.0 * std::pow(4.0, refinements)) + 1, 2);
+    // each layer splits the ~4 2^(r + i) boundary cells (and their smoothing
+    // neighbours) in four: ~12 2^(r + i) new cells of ~2.5 k^2 DoFs
+    const double layer_cells =
+        12.0 * std::pow(2.0, refinements) * (std::pow(2.0, boundary_layer) - 1);
+    return 2.0 * std::pow(k * std::sqrt(5.0 * std::pow(4.0, refinements)) + 1, 2) +
+           2.5 * k * k * layer_cells;
   }
 } // namespace softgrain

@@ -54,15 +54,6 @@ namespace softgrain
         "Cells whose centre is closer than this fraction of d to an initial "
         "contact point are refined, radius halved each time [-].");
     prm.declare_entry(
-        "Boundary refinements",
-        "0",
-        Patterns::Integer(0, 6),
-        "Extra refinements, after all others, of every cell with a face on the "
-        "boundary: a graded layer whose boundary faces are 2^m times shorter, so that "
-        "the contact edges, wherever they travel during a compression, lie on a fine "
-        "boundary mesh (the pressure-controlled P(phi) then converges without the "
-        "level-to-level alternation of a coarse one) [-].");
-    prm.declare_entry(
         "Contact edge angle",
         "0",
         Patterns::Double(0, 40),
@@ -92,15 +83,14 @@ namespace softgrain
   SingleParticleScene::Parameters::parse(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Single particle");
-    diameter             = prm.get_double("Diameter");
-    box_ratio            = prm.get_double("Box side over diameter");
-    target_phi           = prm.get_double("Target solid fraction");
-    plates               = prm.get("Configuration") == "plates";
-    contact_refinements  = prm.get_integer("Contact refinements");
-    contact_radius       = prm.get_double("Contact refinement radius");
-    boundary_refinements = prm.get_integer("Boundary refinements");
-    edge_angle           = prm.get_double("Contact edge angle") * M_PI / 180;
-    study_refines_edges  = prm.get("Study refines") == "contact edges";
+    diameter            = prm.get_double("Diameter");
+    box_ratio           = prm.get_double("Box side over diameter");
+    target_phi          = prm.get_double("Target solid fraction");
+    plates              = prm.get("Configuration") == "plates";
+    contact_refinements = prm.get_integer("Contact refinements");
+    contact_radius      = prm.get_double("Contact refinement radius");
+    edge_angle          = prm.get_double("Contact edge angle") * M_PI / 180;
+    study_refines_edges = prm.get("Study refines") == "contact edges";
     prm.leave_subsection();
   }
 
@@ -133,7 +123,9 @@ namespace softgrain
     // the edge-fitted coarse mesh has 21 cells against the hyper_ball's 5
     const double cells_ratio = particle.edge_angle > 0 ? 21.0 / 5.0 : 1.0;
     auto         check       = [&](const unsigned int k, const unsigned int r) {
-      if (cells_ratio * MeshParameters::disk_dofs(k, r) > common.mesh.max_dofs)
+      if (cells_ratio *
+              MeshParameters::disk_dofs(k, r, common.mesh.boundary_refinements) >
+          common.mesh.max_dofs)
         throw InputError("parameter 'Mesh/Global refinement' = " + std::to_string(r) +
                          " with degree " + std::to_string(k) +
                          " exceeds 'Mesh/Maximum DoFs'");
@@ -142,24 +134,6 @@ namespace softgrain
     for (const auto &[k, r] : study.cases)
       check(k, particle.study_refines_edges ? common.mesh.refinement : r);
   }
-
-  namespace
-  {
-    /// @p m times, every cell with a face on the boundary is refined: the boundary
-    /// faces shrink by 2^m, the hanging nodes stay inside (one level between
-    /// neighbours, as the triangulation smooths it)
-    void
-    refine_boundary_layer(dealii::Triangulation<2> &triangulation, const unsigned int m)
-    {
-      for (unsigned int i = 0; i < m; ++i)
-        {
-          for (const auto &cell : triangulation.active_cell_iterators())
-            if (cell->at_boundary())
-              cell->set_refine_flag();
-          triangulation.execute_coarsening_and_refinement();
-        }
-    }
-  } // namespace
 
   std::unique_ptr<DeformableBody<2>>
   SingleParticleScene::make_disk(const unsigned int           k,
@@ -193,7 +167,8 @@ namespace softgrain
                     cell->set_refine_flag();
             body->triangulation().execute_coarsening_and_refinement();
           }
-        refine_boundary_layer(body->triangulation(), particle.boundary_refinements);
+        body_meshes::refine_boundary_layer(body->triangulation(),
+                                           common.mesh.boundary_refinements);
         body->setup();
         return body;
       }
@@ -214,7 +189,8 @@ namespace softgrain
               cell->set_refine_flag();
         body->triangulation().execute_coarsening_and_refinement();
       }
-    refine_boundary_layer(body->triangulation(), particle.boundary_refinements);
+    body_meshes::refine_boundary_layer(body->triangulation(),
+                                       common.mesh.boundary_refinements);
     body->setup();
     return body;
   }

@@ -31,6 +31,9 @@ namespace softgrain
     solver_parameters.parse(prm);
 
     mesh.parse(prm);
+    if (mesh.boundary_refinements > 0)
+      throw InputError("parameter 'Mesh/Boundary refinements' is for the contact scenes; "
+                       "the verification scenes refine globally (set it to 0)");
     study.parse(prm);
     cases = study.cases;
 

@@ -67,6 +67,12 @@ subsection Finite element
   set Polynomial degree = 4
 end'
 
+expect_input_error boundary_layer_in_a_verification_scene "Boundary refinements" \
+'set Output directory = out
+subsection Mesh
+  set Boundary refinements = 2
+end'
+
 expect_input_error impossible_geometry "Outer radius" \
 'set Output directory = out
 subsection Annulus

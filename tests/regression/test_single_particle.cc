@@ -47,7 +47,7 @@ namespace
   {
     return scene_from("prm/single_particle.prm",
                       "subsection Mesh\n set Global refinement = 2\nend\n"
-                      "subsection Single particle\n set Boundary refinements = 0\nend\n"
+                      "subsection Mesh\n set Boundary refinements = 0\nend\n"
                       "subsection Pressure programme\n set Minimum P over E = 1e-3\n"
                       " set Number of levels = 12\nend\n" +
                           overrides)
@@ -165,12 +165,11 @@ TEST(SingleParticle, PressureControlledCurveConvergesOnABoundaryLayer)
   for (const unsigned int m : {3u, 4u})
     {
       runs.push_back(
-          scene_from(
-              "prm/single_particle.prm",
-              set("Mesh", "Global refinement", "2") +
-                  set("Single particle", "Boundary refinements", std::to_string(m)) +
-                  "subsection Pressure programme\n set Maximum P over E = "
-                  "0.3727514268\n set Number of levels = 29\nend\n")
+          scene_from("prm/single_particle.prm",
+                     set("Mesh", "Global refinement", "2") +
+                         set("Mesh", "Boundary refinements", std::to_string(m)) +
+                         "subsection Pressure programme\n set Maximum P over E = "
+                         "0.3727514268\n set Number of levels = 29\nend\n")
               ->run_case(2, 2));
       ASSERT_EQ(runs.back().levels.size(), 29u) << "m = " << m;
       std::vector<double> phi, P;

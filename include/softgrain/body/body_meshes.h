@@ -33,6 +33,12 @@ namespace softgrain
                     double                    edge_angle,
                     unsigned int              n_refinements);
 
+    /// @p m times, every cell with a face on the boundary is refined: the boundary
+    /// faces become 2^m times shorter, and the hanging nodes stay inside (the
+    /// triangulation keeps one level between neighbours).
+    void
+    refine_boundary_layer(dealii::Triangulation<2> &tria, unsigned int m);
+
     /// Quarter of the annulus A <= |X| <= B in the first quadrant (3 cells per
     /// coarse layer, radial refinement follows the manifold). Boundary ids: 0 inner
     /// circle, 1 outer circle, 2 the edge on the y axis (x = 0), 3 the edge on the x

@@ -4,21 +4,24 @@
 
 namespace softgrain
 {
-  /// subsection "Mesh": the uniform refinement of a scene's coarse mesh and the
-  /// largest system a run may build.
+  /// subsection "Mesh": the uniform refinement of a scene's coarse mesh, the layer of
+  /// refinement at a body's boundary (contact scenes), and the largest system a run
+  /// may build.
   struct MeshParameters
   {
-    unsigned int refinement = 2;
-    double       max_dofs   = 2e6;
+    unsigned int refinement           = 2;
+    unsigned int boundary_refinements = 0;
+    double       max_dofs             = 2e6;
 
     static void
     declare(dealii::ParameterHandler &prm);
     void
     parse(dealii::ParameterHandler &prm);
 
-    /// DoFs of a Q_k disk (body_meshes::disk, 5 cells) after @p refinements: an
-    /// estimate for checking 'Mesh/Maximum DoFs' before anything is built.
+    /// DoFs of a Q_k disk (body_meshes::disk, 5 cells) after @p refinements and
+    /// @p boundary_layer boundary refinements: an estimate for checking
+    /// 'Mesh/Maximum DoFs' before anything is built.
     static double
-    disk_dofs(unsigned int k, unsigned int refinements);
+    disk_dofs(unsigned int k, unsigned int refinements, unsigned int boundary_layer = 0);
   };
 } // namespace softgrain

@@ -37,9 +37,7 @@ namespace softgrain
       bool         plates              = false;
       unsigned int contact_refinements = 0;
       double       contact_radius      = 0.2; ///< over d
-      /// extra refinements of every cell at the boundary, after all others
-      unsigned int boundary_refinements = 0;
-      double       target_phi           = 0.9; ///< velocity mode
+      double       target_phi          = 0.9; ///< velocity mode
       /// reference angle of the contact edges for the edge-fitted mesh [rad]; 0: the
       /// 5-cell hyper_ball
       double edge_angle = 0;
