@@ -21,7 +21,7 @@ endfunction()
 
 softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc
                               unit/test_contact_solver.cc unit/test_assembly_pieces.cc
-                              unit/test_integrator_pieces.cc)
+                              unit/test_integrator_pieces.cc unit/test_input_fuzz.cc)
 gtest_discover_tests(unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
 softgrain_add_test_executable(verification_tests regression/test_verification.cc

@@ -1,4 +1,5 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/parameter_file.h>
 #include <softgrain/base/parameter_helpers.h>
 
 #include <deal.II/base/utilities.h>
@@ -7,14 +8,29 @@ namespace softgrain
 {
   namespace
   {
+    /// the entries of a comma-separated list; an empty entry ("1,,2", "1,") is an
+    /// error, not a shorter list
     std::vector<std::string>
-    split_list(const std::string &text)
+    split_list(const std::string &text, const std::string &name)
     {
+      if (dealii::Utilities::trim(text).empty())
+        throw InputError("parameter '" + name + "': the list is empty");
       std::vector<std::string> items;
-      for (const std::string &item : dealii::Utilities::split_string_list(text, ','))
-        if (!item.empty())
+      std::size_t              begin = 0;
+      while (true)
+        {
+          const std::size_t comma = text.find(',', begin);
+          const std::string item  = dealii::Utilities::trim(
+              text.substr(begin, comma == std::string::npos ? comma : comma - begin));
+          if (item.empty())
+            throw InputError("parameter '" + name + "': entry " +
+                             std::to_string(items.size() + 1) + " of '" +
+                             shortened(text) + "' is empty");
           items.push_back(item);
-      return items;
+          if (comma == std::string::npos)
+            return items;
+          begin = comma + 1;
+        }
     }
   } // namespace
 
@@ -25,7 +41,7 @@ namespace softgrain
                       const unsigned int max)
   {
     std::vector<unsigned int> values;
-    for (const std::string &item : split_list(text))
+    for (const std::string &item : split_list(text, name))
       {
         std::size_t end = 0;
         long        v   = -1;
@@ -39,7 +55,7 @@ namespace softgrain
           }
         if (end != item.size() || v < static_cast<long>(min) ||
             v > static_cast<long>(max))
-          throw InputError("parameter '" + name + "': entry '" + item +
+          throw InputError("parameter '" + name + "': entry '" + shortened(item) +
                            "' is not an integer in [" + std::to_string(min) + ", " +
                            std::to_string(max) + "]");
         values.push_back(static_cast<unsigned int>(v));
@@ -56,7 +72,7 @@ namespace softgrain
                     const double       max)
   {
     std::vector<double> values;
-    for (const std::string &item : split_list(text))
+    for (const std::string &item : split_list(text, name))
       {
         std::size_t end = 0;
         double      v   = 0;
@@ -69,7 +85,7 @@ namespace softgrain
             end = 0;
           }
         if (end != item.size() || !(v >= min && v <= max))
-          throw InputError("parameter '" + name + "': entry '" + item +
+          throw InputError("parameter '" + name + "': entry '" + shortened(item) +
                            "' is not a number in [" + std::to_string(min) + ", " +
                            std::to_string(max) + "]");
         values.push_back(v);
@@ -98,15 +114,6 @@ namespace softgrain
       return moved;
     }
 
-    std::string
-    trimmed(const std::string &text)
-    {
-      const auto begin = text.find_first_not_of(" \t\r");
-      if (begin == std::string::npos)
-        return "";
-      const auto end = text.find_last_not_of(" \t\r");
-      return text.substr(begin, end - begin + 1);
-    }
   } // namespace
 
   std::string
@@ -120,9 +127,10 @@ namespace softgrain
     std::string              text;
     for (unsigned int n = 1; n < line && std::getline(in, text); ++n)
       {
-        const std::string statement = trimmed(text.substr(0, text.find('#')));
+        const std::string statement =
+            dealii::Utilities::trim(text.substr(0, text.find('#')));
         if (statement.rfind("subsection ", 0) == 0)
-          path.push_back(trimmed(statement.substr(11)));
+          path.push_back(dealii::Utilities::trim(statement.substr(11)));
         else if (statement == "end" && !path.empty())
           path.pop_back();
       }

@@ -2,6 +2,7 @@
 #include <softgrain/contact/friction_contact_problem.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -100,6 +101,23 @@ namespace softgrain
                          ": " + message);
       }
 
+      /// Fails on anything but whitespace after the last number read.
+      void
+      expect_end()
+      {
+        std::string token;
+        if (current >> token)
+          fail("unexpected '" + token.substr(0, 40) + "' after the last number");
+        std::string text;
+        while (std::getline(input, text))
+          {
+            ++line_number;
+            std::istringstream rest(text);
+            if (rest >> token)
+              fail("unexpected '" + token.substr(0, 40) + "' after the last number");
+          }
+      }
+
       /// Drops the rest of the current line (for header lines read as numbers).
       void
       next_line()
@@ -118,6 +136,8 @@ namespace softgrain
   FrictionContactProblem
   read_fc2d(const std::string &path)
   {
+    if (std::filesystem::is_directory(path))
+      throw InputError("fc2d file '" + path + "' is a directory");
     std::ifstream in(path);
     if (!in)
       throw InputError("cannot read fc2d file '" + path + "'");
@@ -133,6 +153,21 @@ namespace softgrain
     const long n       = 2 * problem.n_contacts;
     if (reader.integer("the matrix size") != n || reader.integer("the matrix size") != n)
       reader.fail("W must be " + std::to_string(n) + " x " + std::to_string(n));
+    // the sizes the header declares against what the file can hold (every number
+    // takes at least a digit and a separator), before anything is allocated: a short
+    // file that declares 5e7 contacts is an error, not 2 GB of zeros
+    if (storage == 0 || storage == 2)
+      {
+        const double numbers =
+            (storage == 0 ? double(n) * n : 0.0) + n + problem.n_contacts;
+        std::error_code error;
+        const double    bytes = double(std::filesystem::file_size(path, error));
+        if (!error && bytes < 2 * numbers)
+          reader.fail("the header declares " + std::to_string(problem.n_contacts) +
+                      " contacts, " + std::to_string(static_cast<long long>(numbers)) +
+                      " numbers at least, but the file has only " +
+                      std::to_string(static_cast<long long>(bytes)) + " bytes");
+      }
 
     std::vector<Eigen::Triplet<double>> entries;
     if (storage == 0)
@@ -224,6 +259,7 @@ namespace softgrain
         if (problem.mu(i) < 0)
           reader.fail("friction coefficient " + std::to_string(i) + " is negative");
       }
+    reader.expect_end();
     return problem;
   }
 

@@ -46,6 +46,7 @@ namespace softgrain
                        " with degree " + std::to_string(k) + " and " +
                        std::to_string(sample_parameters.n_particles) +
                        " particles exceeds 'Mesh/Maximum DoFs' (all bodies together)");
+    common.mesh.check_disk_carries_contact(k, r, 4);
     packing = make_sample(sample_parameters);
   }
 

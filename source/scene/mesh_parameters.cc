@@ -1,3 +1,4 @@
+#include <softgrain/base/exceptions.h>
 #include <softgrain/scene/mesh_parameters.h>
 
 #include <cmath>
@@ -54,5 +55,25 @@ namespace softgrain
         12.0 * std::pow(2.0, refinements) * (std::pow(2.0, boundary_layer) - 1);
     return 2.0 * std::pow(k * std::sqrt(5.0 * std::pow(4.0, refinements)) + 1, 2) +
            2.5 * k * k * layer_cells;
+  }
+
+  void
+  MeshParameters::check_disk_carries_contact(const unsigned int k,
+                                             const unsigned int refinements,
+                                             const unsigned int coarse_faces) const
+  {
+    // the contact sees the polygon through the boundary nodes: 8 nodes hold 90 % of
+    // the disk's area, 16 hold 97.4 %. The 5-cell disk of refinement 0 (4 faces) gave
+    // no usable single-particle curve with Q2, Q3 or Q4 (the fit of the law came out
+    // non-finite; phi_p started at 0.89 for Q3)
+    const unsigned int faces = coarse_faces << (refinements + boundary_refinements);
+    if (faces < 8 || faces * k < 16)
+      throw InputError(
+          "parameter 'Mesh/Global refinement' = " + std::to_string(refinements) +
+          " (with 'Mesh/Boundary refinements' = " + std::to_string(boundary_refinements) +
+          " and 'Finite element/Polynomial degree' = " + std::to_string(k) +
+          ") gives a disk of " + std::to_string(faces) + " boundary faces and " +
+          std::to_string(faces * k) +
+          " boundary nodes; contact needs at least 8 faces and 16 nodes");
   }
 } // namespace softgrain

@@ -1,5 +1,6 @@
 #include <softgrain/analysis/bulk_modulus_models.h>
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/parameter_file.h>
 #include <softgrain/base/parameter_helpers.h>
 #include <softgrain/base/thread_limit.h>
 #include <softgrain/body/finite_element_parameters.h>
@@ -82,11 +83,9 @@ namespace softgrain
     read_parameter_file(ParameterHandler &prm, const std::string &filename)
     {
       declare_parameters(prm);
-      {
-        std::ifstream probe(filename);
-        if (!probe)
-          throw InputError("cannot read parameter file '" + filename + "'");
-      }
+      // the files first: deal.II has no guard against include cycles, NUL bytes or
+      // a directory, and names only an entry's last component
+      const ParameterFile files = ParameterFile::scan(filename);
       try
         {
           prm.parse_input(filename, "", false, false);
@@ -97,22 +96,46 @@ namespace softgrain
         }
       catch (const std::exception &exc)
         {
-          const std::string message = exception_message(exc);
-          // an entry that is no longer declared where the file sets it: if it moved,
-          // say where to
+          const std::string       message = exception_message(exc);
+          static const std::regex located("Line <([0-9]+)> of file <([^>]+)>: ");
+          std::smatch             match;
+          if (!std::regex_search(message, match, located))
+            throw InputError(filename + ": " + shortened(message, 300));
+          const std::string  file      = match[2];
+          const unsigned int line      = std::stoul(match[1]);
+          const auto         statement = files.statement(file, line);
+          const std::string  where     = file + ":" + std::to_string(line) + ": ";
+          const std::string  full =
+              (statement.path.empty() ? "" : statement.path + "/") + statement.name;
+          // a value out of its pattern: the full path, the value, what is allowed
+          static const std::string pattern = "does not match the given pattern: ";
+          if (const auto p = message.find(pattern);
+              p != std::string::npos && !statement.name.empty())
+            throw InputError(where + "'" + full + "' = '" + shortened(statement.value) +
+                             "' is not allowed: " +
+                             shortened(message.substr(p + pattern.size()), 300));
+          // an entry that is not declared where the file sets it: if it moved, say
+          // where to
           static const std::regex undeclared(
-              "Line <([0-9]+)> of file <([^>]+)>: No entry with name <([^>]+)> was "
-              "declared in the current subsection");
-          std::smatch match;
+              "No entry with name <([^>]+)> was declared in the current subsection");
           if (std::regex_search(message, match, undeclared))
             {
-              const std::string moved =
-                  moved_parameter_message(match[2], std::stoul(match[1]), match[3]);
+              const std::string entry = match[1];
+              const std::string moved = moved_parameter_message(file, line, entry);
               if (!moved.empty())
                 throw InputError(moved);
+              throw InputError(where + "no parameter '" +
+                               (statement.path.empty() ? "" : statement.path + "/") +
+                               shortened(entry) +
+                               "' (softgrain --print-parameters lists them)");
             }
-          throw InputError(filename + ": " + message);
+          throw InputError(where + shortened(message.substr(match.length()), 300));
         }
+      if (!files.sets_scene())
+        throw InputError(filename +
+                         ": no Scene given (set Scene = annulus, cook_membrane, "
+                         "manufactured_solution, single_particle or "
+                         "isotropic_compression)");
     }
 
     std::unique_ptr<Scene>

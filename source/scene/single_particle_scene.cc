@@ -129,6 +129,7 @@ namespace softgrain
         throw InputError("parameter 'Mesh/Global refinement' = " + std::to_string(r) +
                          " with degree " + std::to_string(k) +
                          " exceeds 'Mesh/Maximum DoFs'");
+      common.mesh.check_disk_carries_contact(k, r, particle.edge_angle > 0 ? 12 : 4);
     };
     check(common.finite_element.degree, common.mesh.refinement);
     for (const auto &[k, r] : study.cases)

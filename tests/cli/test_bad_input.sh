@@ -8,11 +8,16 @@ cd "$work"
 mkdir -p out
 echo "precious" > out/summary.json
 failures=0
+passes=0
 
 expect_input_error() { # name, expected text in message, prm content
-  local name="$1" text="$2"
   printf '%s\n' "$3" > case.prm
-  "$softgrain" case.prm > stdout.txt 2> stderr.txt
+  expect_file_error "$1" "$2" case.prm
+}
+
+expect_file_error() { # name, expected text in message, the file to run
+  local name="$1" text="$2"
+  "$softgrain" "$3" > stdout.txt 2> stderr.txt
   local status=$?
   local lines
   lines=$(wc -l < stderr.txt)
@@ -25,7 +30,7 @@ expect_input_error() { # name, expected text in message, prm content
   elif [ "$(cat out/summary.json)" != "precious" ] || [ -n "$(ls out | grep -v summary.json)" ]; then
     echo "FAIL $name: output directory was touched"; failures=$((failures+1))
   else
-    echo "ok   $name: $(cat stderr.txt)"
+    passes=$((passes+1)); echo "ok   $name: $(cat stderr.txt)"
   fi
 }
 
@@ -59,7 +64,8 @@ subsection Refinement study
 end'
 
 expect_input_error too_many_dofs "Global refinement" \
-'set Output directory = out
+'set Scene = annulus
+set Output directory = out
 subsection Mesh
   set Global refinement = 10
 end
@@ -68,13 +74,15 @@ subsection Finite element
 end'
 
 expect_input_error boundary_layer_in_a_verification_scene "Boundary refinements" \
-'set Output directory = out
+'set Scene = annulus
+set Output directory = out
 subsection Mesh
   set Boundary refinements = 2
 end'
 
 expect_input_error impossible_geometry "Outer radius" \
-'set Output directory = out
+'set Scene = annulus
+set Output directory = out
 subsection Annulus
   set Inner radius = 2
   set Outer radius = 1
@@ -113,11 +121,47 @@ expect_input_error moved_density_in_include "included.prm:3: parameter 'Time int
 'set Output directory = out
 include included.prm'
 
+# hostile files: include cycles, no Scene, a directory, bytes that are not text
+printf 'include b.prm\n' > a.prm
+printf 'include a.prm\n' > b.prm
+expect_input_error include_cycle "include cycle: a.prm includes b.prm includes a.prm" \
+'set Scene = annulus
+include a.prm'
+expect_input_error self_include "include cycle: case.prm includes case.prm" \
+'include case.prm'
+expect_input_error empty_file "no Scene given" ''
+expect_input_error comments_only "no Scene given" \
+'# a parameter file of comments only
+   # and blank lines'
+mkdir -p directory.prm
+expect_file_error directory_as_file "'directory.prm' is a directory" directory.prm
+printf '\xef\xbb\xbfset Scene = annulus\n' > bom.prm
+expect_file_error byte_order_mark "bom.prm:1: the file starts with a byte-order mark" bom.prm
+printf 'set Scene = annulus\nsubsection Material\n  set Poisson ratio = 0.3\0x\nend\n' > nul.prm
+expect_file_error nul_byte "nul.prm:3: a NUL byte" nul.prm
+expect_input_error huge_value_is_not_echoed "(100000 characters)" \
+"set Scene = annulus
+subsection Material
+  set Poisson ratio = $(head -c 100000 /dev/zero | tr '\0' 7)
+end"
+expect_input_error empty_list_entry "'Pressure programme/Levels': entry 2 of '1e-4,,1e-3' is empty" \
+'set Scene = single_particle
+set Output directory = out
+subsection Pressure programme
+  set Levels = 1e-4,,1e-3
+end'
+expect_input_error disk_too_coarse_for_contact "4 boundary faces and 8 boundary nodes" \
+'set Scene = single_particle
+set Output directory = out
+subsection Mesh
+  set Global refinement = 0
+end'
+
 # unreadable file
 "$softgrain" does_not_exist.prm > /dev/null 2> stderr.txt
 status=$?
 if [ "$status" = 2 ] && grep -q "does_not_exist.prm" stderr.txt; then
-  echo "ok   unreadable_file: $(cat stderr.txt)"
+  passes=$((passes+1)); echo "ok   unreadable_file: $(cat stderr.txt)"
 else
   echo "FAIL unreadable_file: status $status"; cat stderr.txt; failures=$((failures+1))
 fi
@@ -129,7 +173,7 @@ expect_cli_error() { # name, expected text, arguments...
   "$softgrain" "$@" > stdout.txt 2> stderr.txt
   local status=$?
   if [ "$status" = 2 ] && grep -q -- "$text" stderr.txt && [ "$(wc -l < stderr.txt)" = 1 ]; then
-    echo "ok   $name: $(cat stderr.txt)"
+    passes=$((passes+1)); echo "ok   $name: $(cat stderr.txt)"
   else
     echo "FAIL $name: status $status"; cat stderr.txt; failures=$((failures+1))
   fi
@@ -140,9 +184,18 @@ expect_cli_error fc2d_missing_file "missing.dat" --solve-fc2d missing.dat
 expect_cli_error fc2d_bad_tolerance "tolerance" --solve-fc2d good.dat --tolerance abc
 expect_cli_error fc2d_unknown_option "--frobnicate" --solve-fc2d good.dat --frobnicate 1
 expect_cli_error fc2d_truncated "unexpected end of file" --solve-fc2d truncated.dat
+# 5e7 contacts declared in a few bytes: refused before anything is allocated
+printf '2\n50000000\n2\n100000000\n100000000\n' > oversized.dat
+expect_cli_error fc2d_declared_sizes "the header declares 50000000 contacts" --solve-fc2d oversized.dat
+cp good.dat garbage.dat && printf '0.3 trailing\n' >> garbage.dat
+expect_cli_error fc2d_trailing_garbage "unexpected '0.3' after the last number" --solve-fc2d garbage.dat
+expect_cli_error fc2d_fractional_integer "'2.5' is not an integer" --solve-fc2d good.dat --max-iterations 2.5
+mkdir -p solution_directory
+expect_cli_error fc2d_output_is_a_directory "is a directory" --solve-fc2d good.dat --output solution_directory
+[ ! -e solution_directory.tmp ] || { echo "FAIL fc2d_output_is_a_directory: left solution_directory.tmp"; failures=$((failures+1)); }
 echo "precious" > solution.csv
 expect_cli_error fc2d_output_kept "tolerance" --solve-fc2d good.dat --tolerance 7 --output solution.csv
 [ "$(cat solution.csv)" = "precious" ] || { echo "FAIL fc2d_output_kept: overwritten"; failures=$((failures+1)); }
 
-echo "$((16 - failures)) passed, $failures failed"
+echo "$passes passed, $failures failed"
 [ "$failures" = 0 ]

@@ -169,6 +169,11 @@ TEST(Fc2dReader, BadFilesNameTheProblem)
   expect_error("2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n", "unexpected end of file");
   expect_error("2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n-0.5\n", "negative");
   expect_error("2\n1\n7\n2\n2\n", "unknown storage kind 7");
+  // sizes the file cannot hold are refused before anything is allocated
+  expect_error("2\n50000000\n2\n100000000\n100000000\n",
+               "the header declares 50000000 contacts");
+  expect_error("2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n0.3\n0.1\n",
+               "unexpected '0.1' after the last number");
   EXPECT_THROW(read_fc2d("/nonexistent/problem.dat"), InputError);
   std::filesystem::remove(path);
 }

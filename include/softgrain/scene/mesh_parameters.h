@@ -23,5 +23,14 @@ namespace softgrain
     /// 'Mesh/Maximum DoFs' before anything is built.
     static double
     disk_dofs(unsigned int k, unsigned int refinements, unsigned int boundary_layer = 0);
+
+    /// Throws InputError, naming the parameters, when a Q_k disk whose coarse mesh has
+    /// @p coarse_faces boundary faces (4: the 5-cell disk, 12: the edge-fitted one),
+    /// refined @p refinements times and with this boundary layer, has fewer than
+    /// 8 boundary faces or 16 boundary nodes, too few for contact.
+    void
+    check_disk_carries_contact(unsigned int k,
+                               unsigned int refinements,
+                               unsigned int coarse_faces) const;
   };
 } // namespace softgrain

@@ -1,0 +1,165 @@
+#include <softgrain/base/exceptions.h>
+#include <softgrain/base/parameter_file.h>
+
+#include <deal.II/base/utilities.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+namespace softgrain
+{
+  namespace
+  {
+
+    /// whether @p line starts with @p word in lower or upper case (deal.II's rule)
+    bool
+    starts_with(const std::string &line, const std::string &word)
+    {
+      std::string upper = word;
+      std::transform(upper.begin(), upper.end(), upper.begin(), ::toupper);
+      return line.rfind(word, 0) == 0 || line.rfind(upper, 0) == 0;
+    }
+
+    std::string
+    joined(const std::vector<std::string> &names, const std::string &separator)
+    {
+      std::string text;
+      for (std::size_t i = 0; i < names.size(); ++i)
+        text += (i > 0 ? separator : "") + names[i];
+      return text;
+    }
+  } // namespace
+
+  std::string
+  shortened(const std::string &text, const std::size_t max_length)
+  {
+    if (text.size() <= max_length)
+      return text;
+    return text.substr(0, std::min<std::size_t>(40, max_length)) + "... (" +
+           std::to_string(text.size()) + " characters)";
+  }
+
+  ParameterFile
+  ParameterFile::scan(const std::string &filename)
+  {
+    ParameterFile            files;
+    std::vector<std::string> subsections, chain, names;
+    files.read(filename, subsections, chain, names);
+    return files;
+  }
+
+  void
+  ParameterFile::read(const std::string        &file,
+                      std::vector<std::string> &subsections,
+                      std::vector<std::string> &include_chain,
+                      std::vector<std::string> &include_names)
+  {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    if (fs::is_directory(file, error))
+      throw InputError("'" + shortened(file) + "' is a directory, not a parameter file");
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+      throw InputError("cannot read parameter file '" + shortened(file) + "'");
+    const std::string content((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+    if (content.rfind("\xEF\xBB\xBF", 0) == 0)
+      throw InputError(file +
+                       ":1: the file starts with a byte-order mark; save it as UTF-8 "
+                       "without one");
+    if (const auto nul = content.find('\0'); nul != std::string::npos)
+      throw InputError(
+          file + ":" +
+          std::to_string(1 + std::count(content.begin(), content.begin() + nul, '\n')) +
+          ": a NUL byte: this is not a text file");
+
+    // a cycle: the same file again on the chain of includes that led here
+    fs::path id = fs::weakly_canonical(file, error);
+    if (error)
+      id = fs::absolute(file);
+    const auto again = std::find(include_chain.begin(), include_chain.end(), id.string());
+    if (again != include_chain.end())
+      {
+        std::vector<std::string> cycle(
+            include_names.begin() + (again - include_chain.begin()), include_names.end());
+        cycle.push_back(file);
+        throw InputError("include cycle: " + joined(cycle, " includes "));
+      }
+    if (include_chain.size() >= max_include_depth)
+      throw InputError(file + ": includes nested deeper than " +
+                       std::to_string(max_include_depth) + " files");
+    include_chain.push_back(id.string());
+    include_names.push_back(file);
+
+    std::vector<Statement> lines;
+    std::istringstream     input(content);
+    std::string            physical, pending;
+    while (std::getline(input, physical))
+      {
+        // as deal.II reads it: a trailing backslash joins the next line, '#' starts a
+        // comment, tabs are spaces
+        physical = dealii::Utilities::trim(physical);
+        Statement statement;
+        statement.path = joined(subsections, "/");
+        if (!physical.empty() && physical.back() == '\\')
+          {
+            pending += physical.substr(0, physical.size() - 1);
+            lines.push_back(statement);
+            continue;
+          }
+        std::string line = pending + physical;
+        pending.clear();
+        line = line.substr(0, line.find('#'));
+        std::replace(line.begin(), line.end(), '\t', ' ');
+        line = dealii::Utilities::trim(line);
+        if (starts_with(line, "subsection "))
+          subsections.push_back(dealii::Utilities::trim(line.substr(11)));
+        else if (starts_with(line, "end"))
+          {
+            if (!subsections.empty())
+              subsections.pop_back();
+          }
+        else if (starts_with(line, "set "))
+          {
+            const auto equals = line.find('=');
+            statement.name    = dealii::Utilities::trim(line.substr(4, equals - 4));
+            if (equals != std::string::npos)
+              statement.value = dealii::Utilities::trim(line.substr(equals + 1));
+            if (subsections.empty() && statement.name == "Scene")
+              scene_set = true;
+          }
+        else if (starts_with(line, "include"))
+          {
+            const std::string included = dealii::Utilities::trim(line.substr(7));
+            if (included.empty())
+              throw InputError(file + ":" + std::to_string(lines.size() + 1) +
+                               ": 'include' names no file");
+            if (!fs::exists(included, error))
+              throw InputError(file + ":" + std::to_string(lines.size() + 1) +
+                               ": cannot read included file '" + shortened(included) +
+                               "' (include names are relative to the working "
+                               "directory)");
+            lines.push_back(statement);
+            statements[file] = lines; // the lines so far, for messages on the way
+            read(included, subsections, include_chain, include_names);
+            continue;
+          }
+        lines.push_back(statement);
+      }
+    statements[file] = lines;
+    include_chain.pop_back();
+    include_names.pop_back();
+  }
+
+  ParameterFile::Statement
+  ParameterFile::statement(const std::string &file, const unsigned int line) const
+  {
+    const auto found = statements.find(file);
+    if (found == statements.end() || line == 0 || line > found->second.size())
+      return {};
+    return found->second[line - 1];
+  }
+} // namespace softgrain
