@@ -1,14 +1,48 @@
 #include <softgrain/base/exceptions.h>
 #include <softgrain/io/output_directory.h>
 
-#include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 namespace softgrain
 {
-  OutputDirectory::OutputDirectory(const std::string &path)
-      : directory(path.empty() ? std::string(".") : path)
+  namespace
+  {
+    namespace fs = std::filesystem;
+
+    /// what runs wrote before run_files.txt listed them (the older versions' names)
+    const std::vector<std::string> unlisted_run_files = {"statistics.csv",
+                                                         "summary.json",
+                                                         "parameters.prm",
+                                                         "convergence.csv",
+                                                         "sample.csv",
+                                                         "shapes.csv",
+                                                         "hertz_pressure.csv",
+                                                         "solution.pvd",
+                                                         "snapshot_first.csv",
+                                                         "snapshot_last.csv",
+                                                         "box_first.csv",
+                                                         "box_last.csv"};
+
+    /// a name inside the folder: relative, without ".." (a damaged list removes
+    /// nothing outside it)
+    bool
+    inside(const fs::path &name)
+    {
+      if (name.empty() || name.is_absolute())
+        return false;
+      for (const auto &part : name)
+        if (part == "..")
+          return false;
+      return true;
+    }
+  } // namespace
+
+  OutputDirectory::OutputDirectory(const OutputParameters &parameters)
+      : directory(parameters.directory.empty() ? std::string(".") : parameters.directory)
+      , overwrite(parameters.overwrite)
   {
   }
 
@@ -16,16 +50,63 @@ namespace softgrain
   OutputDirectory::create() const
   {
     std::error_code ec;
-    std::filesystem::create_directories(directory, ec);
-    if (ec || !std::filesystem::is_directory(directory))
+    fs::create_directories(directory, ec);
+    if (ec || !fs::is_directory(directory))
       throw InputError("parameter 'Output directory': cannot create '" + directory +
                        "' (" + ec.message() + ")");
+    listed.clear();
+    // another run's files: the ones its list names, or an older version's
+    const fs::path           manifest = fs::path(directory) / manifest_name;
+    std::vector<std::string> theirs;
+    if (fs::exists(manifest))
+      {
+        std::ifstream in(manifest);
+        for (std::string name; std::getline(in, name);)
+          if (inside(name))
+            theirs.push_back(name);
+        theirs.push_back(manifest_name);
+      }
+    else
+      for (const auto &name : unlisted_run_files)
+        if (fs::exists(fs::path(directory) / name))
+          theirs.push_back(name);
+    if (theirs.empty())
+      return;
+    if (!overwrite)
+      throw InputError("'Output directory' = '" + directory +
+                       "' holds the files of another run (" + theirs.front() +
+                       ", ...): set Output/Overwrite = true to replace them, or choose "
+                       "another folder");
+    // files first, then the folders they were in (deepest first), if left empty
+    std::vector<fs::path> folders;
+    for (const auto &name : theirs)
+      {
+        const fs::path path = fs::path(directory) / name;
+        if (fs::is_directory(path, ec))
+          folders.push_back(path);
+        else
+          fs::remove(path, ec);
+        fs::remove(path.string() + ".tmp", ec);
+      }
+    std::sort(folders.rbegin(), folders.rend());
+    for (const auto &folder : folders)
+      if (fs::is_empty(folder, ec))
+        fs::remove(folder, ec);
   }
 
   std::string
   OutputDirectory::file(const std::string &name) const
   {
-    return (std::filesystem::path(directory) / name).string();
+    if (listed.insert(name).second)
+      {
+        // appended, so that a run killed at any moment leaves a list of what it wrote
+        std::ofstream out((fs::path(directory) / manifest_name).string(), std::ios::app);
+        out << name << '\n';
+        if (!out)
+          throw SolverFailure("cannot write '" +
+                              (fs::path(directory) / manifest_name).string() + "'");
+      }
+    return (fs::path(directory) / name).string();
   }
 
   void
@@ -42,7 +123,7 @@ namespace softgrain
         throw SolverFailure("cannot write '" + temporary + "'");
     }
     std::error_code ec;
-    std::filesystem::rename(temporary, target, ec);
+    fs::rename(temporary, target, ec);
     if (ec)
       throw SolverFailure("cannot rename '" + temporary + "' to '" + target +
                           "': " + ec.message());

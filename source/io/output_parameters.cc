@@ -24,6 +24,13 @@ namespace softgrain
                       "Steps between two progress lines inside a pressure level of "
                       "the contact scenes (time split, forces, contacts); 0: only "
                       "the line per level [-].");
+    prm.declare_entry("Overwrite",
+                      "true",
+                      Patterns::Bool(),
+                      "When the Output directory holds the files of another run "
+                      "(listed in its run_files.txt): true removes them all before "
+                      "this run writes its first file, so the folder never holds a "
+                      "mix of two runs; false refuses to run (exit 2).");
     prm.leave_subsection();
   }
 
@@ -34,6 +41,7 @@ namespace softgrain
     prm.enter_subsection("Output");
     write_vtu         = prm.get_bool("Write VTU");
     progress_interval = prm.get_integer("Progress interval");
+    overwrite         = prm.get_bool("Overwrite");
     prm.leave_subsection();
   }
 } // namespace softgrain

@@ -20,7 +20,7 @@ namespace softgrain
 {
   IsotropicCompressionScene::IsotropicCompressionScene(dealii::ParameterHandler &prm,
                                                        std::ostream             *log_)
-      : output(prm.get("Output directory"))
+      : output(OutputParameters::parsed(prm))
       , common(prm)
       , log(log_)
   {

@@ -96,7 +96,7 @@ namespace softgrain
 
   SingleParticleScene::SingleParticleScene(dealii::ParameterHandler &prm,
                                            std::ostream             *log_)
-      : output(prm.get("Output directory"))
+      : output(OutputParameters::parsed(prm))
       , common(prm)
       , log(log_)
   {

@@ -17,7 +17,7 @@ namespace softgrain
 {
   VerificationScene::VerificationScene(ParameterHandler &prm, std::ostream *log_stream)
       : scene_name(prm.get("Scene"))
-      , output(prm.get("Output directory"))
+      , output(OutputParameters::parsed(prm))
       , law(1, 1)
       , log(log_stream)
   {

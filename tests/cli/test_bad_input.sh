@@ -157,6 +157,14 @@ subsection Mesh
   set Global refinement = 0
 end'
 
+# a valid run into a folder that holds another run's files, without Output/Overwrite
+expect_input_error refuses_to_mix_with_another_run "holds the files of another run" \
+'set Scene = annulus
+set Output directory = out
+subsection Output
+  set Overwrite = false
+end'
+
 # unreadable file
 "$softgrain" does_not_exist.prm > /dev/null 2> stderr.txt
 status=$?

@@ -2,10 +2,13 @@
 #include <softgrain/base/parameter_helpers.h>
 #include <softgrain/io/csv_table.h>
 #include <softgrain/io/json_summary.h>
+#include <softgrain/io/output_directory.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using namespace softgrain;
 
@@ -50,4 +53,64 @@ TEST(ParameterHelpers, ListsAreCheckedAndNamed)
   EXPECT_THROW(parse_unsigned_list("", "X", 0, 3), InputError);
   EXPECT_THROW(parse_double_list("1e-4, abc", "X", 0, 1), InputError);
   EXPECT_EQ(parse_double_list("1e-4,0.5", "X", 0, 1).size(), 2u);
+  // an empty entry is an error, not a shorter list
+  EXPECT_THROW(parse_double_list("1e-4,,1e-3", "X", 0, 1), InputError);
+  EXPECT_THROW(parse_double_list("1e-4,", "X", 0, 1), InputError);
+}
+
+TEST(OutputDirectory, ANewRunReplacesTheListedFilesOfTheLastOrRefuses)
+{
+  namespace fs        = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / "softgrain_output_directory";
+  fs::remove_all(root);
+  const fs::path folder = root / "run";
+  const auto     exists = [&](const std::string &name) {
+    return fs::exists(folder / name);
+  };
+  OutputParameters parameters;
+  parameters.directory = folder.string();
+
+  // a first run: two files and a VTU folder, all listed
+  {
+    const OutputDirectory first(parameters);
+    first.create();
+    first.write_atomically("statistics.csv", "a\n");
+    fs::create_directories(first.file("vtu"));
+    std::ofstream(first.file("vtu/level-1.vtu")) << "x";
+    first.write_atomically("summary.json", "{}");
+  }
+  std::ofstream(folder / "notes.txt") << "the user's"; // not the run's
+  std::ofstream(root / "outside.txt") << "not in the folder";
+  std::ofstream(folder / OutputDirectory::manifest_name, std::ios::app)
+      << "../outside.txt\n";
+  ASSERT_TRUE(exists("vtu/level-1.vtu") && exists(OutputDirectory::manifest_name));
+
+  // without Overwrite: refused, nothing removed
+  parameters.overwrite = false;
+  EXPECT_THROW(OutputDirectory(parameters).create(), InputError);
+  EXPECT_TRUE(exists("statistics.csv") && exists("vtu/level-1.vtu"));
+
+  // with it: exactly the listed set goes (the damaged entry pointing outside does not)
+  parameters.overwrite = true;
+  const OutputDirectory second(parameters);
+  second.create();
+  EXPECT_FALSE(exists("statistics.csv") || exists("summary.json") || exists("vtu") ||
+               exists(OutputDirectory::manifest_name));
+  EXPECT_TRUE(exists("notes.txt"));
+  EXPECT_TRUE(fs::exists(root / "outside.txt"));
+  second.write_atomically("convergence.csv", "b\n");
+  std::ifstream listed(folder / OutputDirectory::manifest_name);
+  std::string   line;
+  std::getline(listed, line);
+  EXPECT_EQ(line, "convergence.csv");
+
+  // a folder of an older version's run (no list): its known files count as a run
+  fs::remove(folder / OutputDirectory::manifest_name);
+  parameters.overwrite = false;
+  EXPECT_THROW(OutputDirectory(parameters).create(), InputError);
+  parameters.overwrite = true;
+  OutputDirectory(parameters).create();
+  EXPECT_FALSE(exists("convergence.csv"));
+  EXPECT_TRUE(exists("notes.txt"));
+  fs::remove_all(root);
 }

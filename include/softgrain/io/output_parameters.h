@@ -12,7 +12,17 @@ namespace softgrain
   {
     std::string  directory         = "out";
     bool         write_vtu         = false;
-    unsigned int progress_interval = 100; ///< steps between progress lines, 0: none
+    unsigned int progress_interval = 100;  ///< steps between progress lines, 0: none
+    bool         overwrite         = true; ///< replace another run's files, or refuse
+
+    /// the parameters as @p prm holds them
+    static OutputParameters
+    parsed(dealii::ParameterHandler &prm)
+    {
+      OutputParameters parameters;
+      parameters.parse(prm);
+      return parameters;
+    }
 
     static void
     declare(dealii::ParameterHandler &prm);
