@@ -38,11 +38,14 @@ add_test(NAME cli.bad_input
 add_test(NAME cli.print_parameters_and_include
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_parameters.sh $<TARGET_FILE:softgrain>
                  ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.signals
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_signals.sh $<TARGET_FILE:softgrain>
+                 ${CMAKE_SOURCE_DIR})
 # doc/parameters.md is what --print-parameters says (scripts/make_parameter_reference.py)
 add_test(NAME docs.parameter_reference_current
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
                  --check $<TARGET_FILE:softgrain>)
-set_tests_properties(cli.bad_input cli.print_parameters_and_include
+set_tests_properties(cli.bad_input cli.print_parameters_and_include cli.signals
                      docs.parameter_reference_current PROPERTIES LABELS "cli")
 
 # the NLGS on Siconos' fc2d problems against Siconos' enumeration / Lemke solves

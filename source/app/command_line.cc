@@ -1,6 +1,7 @@
 // The command line of softgrain: what main() runs, callable in-process by the tests.
 #include <softgrain/app/command_line.h>
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/interruption.h>
 #include <softgrain/base/parameter_file.h>
 #include <softgrain/contact/nlgs_solver.h>
 #include <softgrain/scene/scene.h>
@@ -204,7 +205,17 @@ namespace softgrain
             out << file << ": valid (Scene = " << prm.get("Scene") << ")" << std::endl;
             return 0;
           }
+        interruption::install();
         scene->run();
+      }
+    catch (const Interrupted &stop)
+      {
+        err << "softgrain: stopped by " << stop.what()
+            << "; the results so far are written (summary.json: \"complete\": "
+               "false). There is no checkpoint to resume from yet: run the file again "
+               "to start over"
+            << std::endl;
+        return 128 + stop.signal;
       }
     catch (const InputError &error)
       {

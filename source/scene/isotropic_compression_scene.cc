@@ -227,7 +227,9 @@ namespace softgrain
 
         if (write_files)
           {
+            // the results so far: a run that fails or is stopped later keeps them
             write_statistics(levels);
+            write_summary(levels, timer.wall_time(), false);
             if (common.output.write_vtu)
               files.write_vtu(l + 1, written);
             if (l == 0 || l + 1 == P.size())
@@ -349,9 +351,15 @@ namespace softgrain
       output.write_atomically("sample.csv", table.to_string());
     }
     dealii::Timer timer;
-    const auto    levels  = compress(true);
-    const double  seconds = timer.wall_time();
+    const auto    levels = compress(true);
+    write_summary(levels, timer.wall_time(), true);
+  }
 
+  void
+  IsotropicCompressionScene::write_summary(const std::vector<LevelResult> &levels,
+                                           const double                    seconds,
+                                           const bool                      complete) const
+  {
     std::vector<double> phi, P, Z;
     double max_mismatch = 0, max_penetration = 0, max_area_change = 0, max_overlap = 0;
     for (const auto &row : levels)
@@ -372,6 +380,7 @@ namespace softgrain
       if (std::isfinite(value))
         summary.set(key, value);
     };
+    summary.set("complete", complete);
     summary.set("n_particles", sample_parameters.n_particles);
     summary.set("friction", body_contact.friction);
     summary.set("levels", static_cast<unsigned int>(levels.size()));
@@ -401,7 +410,7 @@ namespace softgrain
     summary.set("max_area_change", max_area_change);
     summary.set("run_seconds", seconds);
     output.write_atomically("summary.json", summary.to_string());
-    if (log)
+    if (log && complete)
       *log << "Z0 = " << a.Z_0 << ", phi0 = " << a.phi_0
            << ", Z - Z0 = " << a.coordination.k << " (phi - phi0)^"
            << a.coordination.alpha << ", phi_max (k2) = " << a.maximum.phi_max

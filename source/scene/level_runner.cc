@@ -1,4 +1,5 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/interruption.h>
 #include <softgrain/scene/level_runner.h>
 
 #include <deal.II/base/timer.h>
@@ -66,6 +67,11 @@ namespace softgrain
         bool            balanced = false;
         while (!balanced)
           {
+            // between two steps: the step before is finished, its state consistent
+            if (interruption::requested())
+              interruption::stop_if_requested("level " + std::to_string(index + 1) +
+                                              ", after " + std::to_string(level.steps) +
+                                              " of its steps");
             if (level.steps >= criterion.max_steps)
               throw SolverFailure("level " + std::to_string(index + 1) + " (P/E = " +
                                   std::to_string(target) + ") not in equilibrium after " +

@@ -1,4 +1,5 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/interruption.h>
 #include <softgrain/solver/static_solver.h>
 
 #include <deal.II/base/timer.h>
@@ -334,6 +335,10 @@ namespace softgrain
 
     while (load_factor < 1.0 - 1e-14)
       {
+        if (interruption::requested())
+          interruption::stop_if_requested("load step " + std::to_string(step + 1) +
+                                          " of the static solve (load factor " +
+                                          std::to_string(load_factor) + ")");
         const double target = std::min(1.0, load_factor + increment);
         backup              = body.displacement();
         backup_cells        = body.cell_fields();

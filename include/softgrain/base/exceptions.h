@@ -21,6 +21,19 @@ namespace softgrain
     using std::runtime_error::runtime_error;
   };
 
+  /// The run was asked to stop (SIGINT, SIGTERM) and stopped between two time steps,
+  /// its results so far written (exit status 128 + the signal's number).
+  class Interrupted : public std::runtime_error
+  {
+  public:
+    Interrupted(const int signal_number, const std::string &where)
+        : std::runtime_error(where)
+        , signal(signal_number)
+    {
+    }
+    int signal;
+  };
+
   /// The human-readable part of an exception: for deal.II exceptions only the
   /// additional information (what ParameterHandler says about the entry), without the
   /// file/line/stack boilerplate.

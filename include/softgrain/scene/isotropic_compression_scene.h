@@ -50,9 +50,9 @@ namespace softgrain
     void
     run() override;
 
-    /// The compression. With @p write_files (run() does it) statistics.csv is
-    /// rewritten after every level, and VTU/PVD and the snapshots are written;
-    /// without, nothing is written (tests).
+    /// The compression. With @p write_files (run() does it) statistics.csv and
+    /// summary.json (with "complete": false) are rewritten after every level, and
+    /// VTU/PVD and the snapshots are written; without, nothing is written (tests).
     std::vector<LevelResult>
     compress(bool write_files = false);
 
@@ -70,6 +70,12 @@ namespace softgrain
   private:
     void
     write_statistics(const std::vector<LevelResult> &levels) const;
+    /// summary.json of the levels so far: the fits, the extremes, whether the run
+    /// is @p complete; the line of the fits to the log at the end
+    void
+    write_summary(const std::vector<LevelResult> &levels,
+                  double                          seconds,
+                  bool                            complete) const;
     /// the progress line of level @p l
     void
     log_level(std::size_t        l,
