@@ -63,9 +63,10 @@ namespace softgrain
                                              const unsigned int coarse_faces) const
   {
     // the contact sees the polygon through the boundary nodes: 8 nodes hold 90 % of
-    // the disk's area, 16 hold 97.4 %. The 5-cell disk of refinement 0 (4 faces) gave
-    // no usable single-particle curve with Q2, Q3 or Q4 (the fit of the law came out
-    // non-finite; phi_p started at 0.89 for Q3)
+    // the disk's area, 16 hold 97.4 %. On the 5-cell disk of refinement 0 (4 faces)
+    // the single-particle run passed through the walls: phi_p = 1.17, 1.38 and 1.04
+    // at P/E = 0.5 for Q2, Q3 and Q4, and no fit of the law; Q1 at refinement 1 (8
+    // nodes) reached phi_p = 1.00 with b = 0.088 (the converged curve: 0.127)
     const unsigned int faces = coarse_faces << (refinements + boundary_refinements);
     if (faces < 8 || faces * k < 16)
       throw InputError(

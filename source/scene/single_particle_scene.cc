@@ -531,16 +531,32 @@ namespace softgrain
         !particle.plates)
       {
         const auto fit = fit_single_particle_law(phi, P, run.phi_0);
-        summary.set("b", fit.b);
-        summary.set("b_standard_error", fit.b_error);
-        summary.set("phi_pmax", fit.phi_max);
-        summary.set("phi_pmax_standard_error", fit.phi_max_error);
-        summary.set("fit_R2", fit.r_squared);
-        summary.set("fit_converged", fit.converged);
+        // a fit that failed leaves no number rather than a NaN (and the run its
+        // summary)
+        const bool finite = std::isfinite(fit.b) && std::isfinite(fit.b_error) &&
+                            std::isfinite(fit.phi_max) &&
+                            std::isfinite(fit.phi_max_error) &&
+                            std::isfinite(fit.r_squared);
+        if (finite)
+          {
+            summary.set("b", fit.b);
+            summary.set("b_standard_error", fit.b_error);
+            summary.set("phi_pmax", fit.phi_max);
+            summary.set("phi_pmax_standard_error", fit.phi_max_error);
+            summary.set("fit_R2", fit.r_squared);
+          }
+        summary.set("fit_converged", fit.converged && finite);
         if (log && final)
-          *log << "fit: b = " << fit.b << " +- " << fit.b_error
-               << ", phi_pmax = " << fit.phi_max << " +- " << fit.phi_max_error
-               << ", R^2 = " << fit.r_squared << std::endl;
+          {
+            if (finite)
+              *log << "fit: b = " << fit.b << " +- " << fit.b_error
+                   << ", phi_pmax = " << fit.phi_max << " +- " << fit.phi_max_error
+                   << ", R^2 = " << fit.r_squared << std::endl;
+            else
+              *log << "fit: the paper's law does not fit these levels (a non-finite "
+                      "b, phi_pmax or error): no b in summary.json"
+                   << std::endl;
+          }
       }
     double       max_penetration = 0, max_area_change = 0;
     unsigned int cuts = 0;
