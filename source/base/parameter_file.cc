@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <sstream>
 
 namespace softgrain
@@ -130,6 +131,8 @@ namespace softgrain
               statement.value = dealii::Utilities::trim(line.substr(equals + 1));
             if (subsections.empty() && statement.name == "Scene")
               scene_set = true;
+            set_at[(statement.path.empty() ? "" : statement.path + "/") +
+                   statement.name] = file + ":" + std::to_string(lines.size() + 1);
           }
         else if (starts_with(line, "include"))
           {
@@ -152,6 +155,30 @@ namespace softgrain
     statements[file] = lines;
     include_chain.pop_back();
     include_names.pop_back();
+  }
+
+  std::string
+  ParameterFile::location(const std::string &full_path) const
+  {
+    const auto found = set_at.find(full_path);
+    return found == set_at.end() ? std::string() : found->second;
+  }
+
+  std::string
+  ParameterFile::located(const std::string &message) const
+  {
+    static const std::regex has_location("^[^ ]+:[0-9]+: ");
+    if (std::regex_search(message, has_location))
+      return message;
+    std::size_t first = std::string::npos;
+    std::string where;
+    for (const auto &[path, at] : set_at)
+      {
+        const auto position = message.find(path);
+        if (position != std::string::npos && position < first)
+          first = position, where = at;
+      }
+    return where.empty() ? message : where + ": " + message;
   }
 
   ParameterFile::Statement

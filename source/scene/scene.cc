@@ -79,7 +79,7 @@ namespace softgrain
       return std::make_unique<VerificationScene>(prm, &std::cout);
     }
 
-    void
+    ParameterFile
     read_parameter_file(ParameterHandler &prm, const std::string &filename)
     {
       declare_parameters(prm);
@@ -136,13 +136,21 @@ namespace softgrain
                          ": no Scene given (set Scene = annulus, cook_membrane, "
                          "manufactured_solution, single_particle or "
                          "isotropic_compression)");
+      return files;
     }
 
     std::unique_ptr<Scene>
     create_from_file(ParameterHandler &prm, const std::string &filename)
     {
-      read_parameter_file(prm, filename);
-      return create(prm);
+      const ParameterFile files = read_parameter_file(prm, filename);
+      try
+        {
+          return create(prm);
+        }
+      catch (const InputError &error)
+        {
+          throw InputError(files.located(error.what()));
+        }
     }
   } // namespace scenes
 } // namespace softgrain

@@ -80,7 +80,7 @@ subsection Mesh
   set Boundary refinements = 2
 end'
 
-expect_input_error impossible_geometry "Outer radius" \
+expect_input_error impossible_geometry "case.prm:5: parameter 'Annulus/Outer radius'" \
 'set Scene = annulus
 set Output directory = out
 subsection Annulus
@@ -144,13 +144,13 @@ expect_input_error huge_value_is_not_echoed "(100000 characters)" \
 subsection Material
   set Poisson ratio = $(head -c 100000 /dev/zero | tr '\0' 7)
 end"
-expect_input_error empty_list_entry "'Pressure programme/Levels': entry 2 of '1e-4,,1e-3' is empty" \
+expect_input_error empty_list_entry "case.prm:4: parameter 'Pressure programme/Levels': entry 2 of '1e-4,,1e-3' is empty" \
 'set Scene = single_particle
 set Output directory = out
 subsection Pressure programme
   set Levels = 1e-4,,1e-3
 end'
-expect_input_error disk_too_coarse_for_contact "4 boundary faces and 8 boundary nodes" \
+expect_input_error disk_too_coarse_for_contact "case.prm:4: parameter 'Mesh/Global refinement' = 0 .* gives a disk of 4 boundary faces and 8 boundary nodes" \
 'set Scene = single_particle
 set Output directory = out
 subsection Mesh

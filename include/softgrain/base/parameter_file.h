@@ -43,6 +43,17 @@ namespace softgrain
     Statement
     statement(const std::string &file, unsigned int line) const;
 
+    /// "file:line" of the last line that sets the parameter @p full_path
+    /// ("Subsection/Name"), empty if no file sets it
+    std::string
+    location(const std::string &full_path) const;
+
+    /// @p message with the location of the first parameter it names that a file sets
+    /// put in front ("file:line: message"); unchanged if it names none or already
+    /// starts with a location
+    std::string
+    located(const std::string &message) const;
+
     static constexpr unsigned int max_include_depth = 32;
 
   private:
@@ -53,6 +64,7 @@ namespace softgrain
          std::vector<std::string> &include_names);
 
     std::map<std::string, std::vector<Statement>> statements;
+    std::map<std::string, std::string>            set_at; ///< full path -> file:line
     bool                                          scene_set = false;
   };
 

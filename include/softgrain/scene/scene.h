@@ -1,5 +1,7 @@
 #pragma once
 
+#include <softgrain/base/parameter_file.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <memory>
@@ -29,11 +31,12 @@ namespace softgrain
     create(dealii::ParameterHandler &prm);
 
     /// Declares every parameter and reads @p filename (with its includes); throws
-    /// InputError on any problem with the file.
-    void
+    /// InputError on any problem with the file. Returns the files as read.
+    ParameterFile
     read_parameter_file(dealii::ParameterHandler &prm, const std::string &filename);
 
-    /// read_parameter_file, then create.
+    /// read_parameter_file, then create; a scene's InputError that names a parameter
+    /// gets the file and line that set it.
     std::unique_ptr<Scene>
     create_from_file(dealii::ParameterHandler &prm, const std::string &filename);
   } // namespace scenes
