@@ -47,6 +47,7 @@ add_test(NAME docs.parameter_reference_current
                  --check $<TARGET_FILE:softgrain>)
 set_tests_properties(cli.bad_input cli.print_parameters_and_include cli.signals
                      docs.parameter_reference_current PROPERTIES LABELS "cli")
+set_tests_properties(cli.signals PROPERTIES TIMEOUT 600)
 
 # the NLGS on Siconos' fc2d problems against Siconos' enumeration / Lemke solves
 # (skipped when SOFTGRAIN_FC2D_DIR or python3-siconos is absent)

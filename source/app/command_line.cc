@@ -117,7 +117,8 @@ namespace softgrain
             throw InputError("unknown option " + shortened(option) + " for --solve-fc2d");
         }
       // before the solve, and before anything is written
-      if (!output.empty() && std::filesystem::is_directory(output))
+      std::error_code not_there;
+      if (!output.empty() && std::filesystem::is_directory(output, not_there))
         throw InputError("--output '" + shortened(output) +
                          "' is a directory, not a file");
       const FrictionContactProblem problem = read_fc2d(file);
@@ -211,9 +212,9 @@ namespace softgrain
     catch (const Interrupted &stop)
       {
         err << "softgrain: stopped by " << stop.what()
-            << "; the results so far are written (summary.json: \"complete\": "
-               "false). There is no checkpoint to resume from yet: run the file again "
-               "to start over"
+            << "; the files written so far are kept (a contact scene's summary.json "
+               "covers its finished levels, with \"complete\": false). There is no "
+               "checkpoint to resume from yet: run the file again to start over"
             << std::endl;
         return 128 + stop.signal;
       }

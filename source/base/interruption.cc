@@ -1,6 +1,7 @@
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/interruption.h>
 
+#include <atomic>
 #include <csignal>
 #include <signal.h>
 #include <string>
@@ -11,7 +12,9 @@ namespace softgrain
   {
     namespace
     {
-      volatile std::sig_atomic_t received = 0;
+      // lock-free, so safe to set in a handler and seen by every thread
+      std::atomic<int> received{0};
+      static_assert(std::atomic<int>::is_always_lock_free);
 
       extern "C" void
       note(const int signal_number)
@@ -24,10 +27,11 @@ namespace softgrain
     install()
     {
       received = 0;
-      // SA_RESETHAND: the handler acts once, a second Ctrl-C is not a request
+      // SA_RESETHAND: the handler acts once, a second Ctrl-C kills at once
       struct sigaction action = {};
       action.sa_handler       = note;
-      action.sa_flags         = SA_RESETHAND;
+      // SA_RESTART: a write the signal lands in goes on (the handler only notes it)
+      action.sa_flags = SA_RESETHAND | SA_RESTART;
       sigemptyset(&action.sa_mask);
       for (const int signal_number : {SIGINT, SIGTERM})
         {

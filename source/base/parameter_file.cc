@@ -39,8 +39,9 @@ namespace softgrain
   {
     if (text.size() <= max_length)
       return text;
-    return text.substr(0, std::min<std::size_t>(40, max_length)) + "... (" +
-           std::to_string(text.size()) + " characters)";
+    // room for the "... (N characters)" that follows
+    const std::size_t kept = max_length > 70 ? max_length - 30 : 40;
+    return text.substr(0, kept) + "... (" + std::to_string(text.size()) + " characters)";
   }
 
   ParameterFile
@@ -80,7 +81,7 @@ namespace softgrain
     // a cycle: the same file again on the chain of includes that led here
     fs::path id = fs::weakly_canonical(file, error);
     if (error)
-      id = fs::absolute(file);
+      id = fs::absolute(file, error);
     const auto again = std::find(include_chain.begin(), include_chain.end(), id.string());
     if (again != include_chain.end())
       {
@@ -98,20 +99,32 @@ namespace softgrain
     std::vector<Statement> lines;
     std::istringstream     input(content);
     std::string            physical, pending;
-    while (std::getline(input, physical))
+    std::size_t            first_line = 0; // of a statement continued over lines
+    for (bool more = true; more;)
       {
-        // as deal.II reads it: a trailing backslash joins the next line, '#' starts a
-        // comment, tabs are spaces
+        more = static_cast<bool>(std::getline(input, physical));
+        if (!more)
+          {
+            if (pending.empty())
+              break;
+            physical.clear(); // a statement continued up to the end of the file
+          }
+        // as deal.II reads it: a trailing backslash joins the next line (the
+        // statement is named by its first line), '#' starts a comment, tabs are
+        // spaces
         physical = dealii::Utilities::trim(physical);
         Statement statement;
         statement.path = joined(subsections, "/");
-        if (!physical.empty() && physical.back() == '\\')
+        if (more && !physical.empty() && physical.back() == '\\')
           {
+            if (pending.empty())
+              first_line = lines.size();
             pending += physical.substr(0, physical.size() - 1);
             lines.push_back(statement);
             continue;
           }
-        std::string line = pending + physical;
+        const bool  continued = !pending.empty();
+        std::string line      = pending + physical;
         pending.clear();
         line = line.substr(0, line.find('#'));
         std::replace(line.begin(), line.end(), '\t', ' ');
@@ -132,7 +145,8 @@ namespace softgrain
             if (subsections.empty() && statement.name == "Scene")
               scene_set = true;
             set_at[(statement.path.empty() ? "" : statement.path + "/") +
-                   statement.name] = file + ":" + std::to_string(lines.size() + 1);
+                   statement.name] =
+                file + ":" + std::to_string((continued ? first_line : lines.size()) + 1);
           }
         else if (starts_with(line, "include"))
           {
@@ -150,7 +164,10 @@ namespace softgrain
             read(included, subsections, include_chain, include_names);
             continue;
           }
-        lines.push_back(statement);
+        if (continued)
+          lines[first_line] = statement;
+        if (more)
+          lines.push_back(statement);
       }
     statements[file] = lines;
     include_chain.pop_back();
@@ -167,8 +184,8 @@ namespace softgrain
   std::string
   ParameterFile::located(const std::string &message) const
   {
-    static const std::regex has_location("^[^ ]+:[0-9]+: ");
-    if (std::regex_search(message, has_location))
+    static const std::regex has_location("^[^ ]{1,300}:[0-9]+: ");
+    if (std::regex_search(message.substr(0, 400), has_location))
       return message;
     std::size_t first = std::string::npos;
     std::string where;

@@ -136,7 +136,8 @@ namespace softgrain
   FrictionContactProblem
   read_fc2d(const std::string &path)
   {
-    if (std::filesystem::is_directory(path))
+    std::error_code unreadable;
+    if (std::filesystem::is_directory(path, unreadable))
       throw InputError("fc2d file '" + path + "' is a directory");
     std::ifstream in(path);
     if (!in)

@@ -51,14 +51,18 @@ namespace softgrain
   {
     std::error_code ec;
     fs::create_directories(directory, ec);
-    if (ec || !fs::is_directory(directory))
+    if (ec || !fs::is_directory(directory, ec))
       throw InputError("parameter 'Output directory': cannot create '" + directory +
                        "' (" + ec.message() + ")");
     listed.clear();
-    // another run's files: the ones its list names, or an older version's
+    // another run's files: the ones its list names. An older version's run (no list)
+    // is recognised by its file names, but only to refuse: without a list nothing is
+    // known to be the run's, so nothing is removed (its files of the same names are
+    // replaced as this run writes them)
     const fs::path           manifest = fs::path(directory) / manifest_name;
     std::vector<std::string> theirs;
-    if (fs::exists(manifest))
+    const bool               listed_run = fs::exists(manifest, ec);
+    if (listed_run)
       {
         std::ifstream in(manifest);
         for (std::string name; std::getline(in, name);)
@@ -68,7 +72,7 @@ namespace softgrain
       }
     else
       for (const auto &name : unlisted_run_files)
-        if (fs::exists(fs::path(directory) / name))
+        if (fs::exists(fs::path(directory) / name, ec))
           theirs.push_back(name);
     if (theirs.empty())
       return;
@@ -77,6 +81,8 @@ namespace softgrain
                        "' holds the files of another run (" + theirs.front() +
                        ", ...): set Output/Overwrite = true to replace them, or choose "
                        "another folder");
+    if (!listed_run)
+      return;
     // files first, then the folders they were in (deepest first), if left empty
     std::vector<fs::path> folders;
     for (const auto &name : theirs)

@@ -96,15 +96,20 @@ namespace softgrain
         }
       catch (const std::exception &exc)
         {
-          const std::string       message = exception_message(exc);
-          static const std::regex located("Line <([0-9]+)> of file <([^>]+)>: ");
-          std::smatch             match;
-          if (!std::regex_search(message, match, located))
+          const std::string message = exception_message(exc);
+          // the regexes see a bounded head of the message: std::regex recurses once
+          // per character it matches, and a hostile line can be 1e5 characters long
+          const std::string head = message.substr(0, 400);
+          // (deal.II's message for an unknown subsection lacks the '>')
+          static const std::regex located("Line <([0-9]+)> of file <([^>]{1,300}?)>?: ");
+          std::smatch             location;
+          if (!std::regex_search(head, location, located))
             throw InputError(filename + ": " + shortened(message, 300));
-          const std::string  file      = match[2];
-          const unsigned int line      = std::stoul(match[1]);
-          const auto         statement = files.statement(file, line);
-          const std::string  where     = file + ":" + std::to_string(line) + ": ";
+          const std::string  file           = location[2];
+          const unsigned int line           = std::stoul(location[1]);
+          const std::size_t  after_location = location.position(0) + location.length(0);
+          const auto         statement      = files.statement(file, line);
+          const std::string  where          = file + ":" + std::to_string(line) + ": ";
           const std::string  full =
               (statement.path.empty() ? "" : statement.path + "/") + statement.name;
           // a value out of its pattern: the full path, the value, what is allowed
@@ -117,10 +122,12 @@ namespace softgrain
           // an entry that is not declared where the file sets it: if it moved, say
           // where to
           static const std::regex undeclared(
-              "No entry with name <([^>]+)> was declared in the current subsection");
-          if (std::regex_search(message, match, undeclared))
+              "No entry with name <([^>]{1,300})> was declared in the current "
+              "subsection");
+          std::smatch undeclared_entry;
+          if (std::regex_search(head, undeclared_entry, undeclared))
             {
-              const std::string entry = match[1];
+              const std::string entry = undeclared_entry[1];
               const std::string moved = moved_parameter_message(file, line, entry);
               if (!moved.empty())
                 throw InputError(moved);
@@ -129,7 +136,7 @@ namespace softgrain
                                shortened(entry) +
                                "' (softgrain --print-parameters lists them)");
             }
-          throw InputError(where + shortened(message.substr(match.length()), 300));
+          throw InputError(where + shortened(message.substr(after_location), 300));
         }
       if (!files.sets_scene())
         throw InputError(filename +

@@ -18,14 +18,23 @@ stop_and_check() { # name, prm file, signal, expected status
   "$softgrain" "$work/$name.prm" > "$work/$name.log" 2> "$work/$name.err" &
   local pid=$!
   # once the first level is written, well inside the run (these runs take a minute)
-  for _ in $(seq 1 600); do [ -f "$out/summary.json" ] && break; sleep 0.1; done
+  for _ in $(seq 1 3000); do
+    [ -f "$out/summary.json" ] && break
+    kill -0 "$pid" 2> /dev/null || break
+    sleep 0.1
+  done
+  if [ ! -f "$out/summary.json" ] || ! kill -0 "$pid" 2> /dev/null; then
+    wait "$pid"
+    echo "FAIL $name: the run ended (status $?) or wrote no first level before the signal"
+    cat "$work/$name.err"; failures=$((failures+1)); return
+  fi
   kill -"$signal" "$pid"
   wait "$pid"
   local status=$?
   if [ "$status" != "$expected" ]; then
     echo "FAIL $name: exit status $status, expected $expected"; cat "$work/$name.err"
     failures=$((failures+1))
-  elif [ "$(wc -l < "$work/$name.err")" != 1 ] || ! grep -q "stopped by SIG$signal at level" "$work/$name.err"; then
+  elif [ "$(wc -l < "$work/$name.err")" != 1 ] || ! grep -q "stopped by SIG$signal at level .*; the files written so far are kept" "$work/$name.err"; then
     echo "FAIL $name: expected one line 'stopped by SIG$signal at level ...':"; cat "$work/$name.err"
     failures=$((failures+1))
   elif ! grep -q '"complete": false' "$out/summary.json" || [ ! -s "$out/statistics.csv" ]; then

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -83,11 +85,23 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
 {
   // a scratch directory whose prm/ is the repository's, so that the files' includes
   // resolve and their relative output directories would land here
-  const fs::path source  = SOFTGRAIN_SOURCE_DIR;
-  const fs::path scratch = fs::temp_directory_path() / "softgrain_input_fuzz";
+  const fs::path source = SOFTGRAIN_SOURCE_DIR;
+  const fs::path scratch =
+      fs::temp_directory_path() / ("softgrain_input_fuzz_" + std::to_string(::getpid()));
   fs::remove_all(scratch);
   fs::create_directories(scratch);
   fs::create_directory_symlink(source / "prm", scratch / "prm");
+  // back to where the test started, and no scratch left, however the test ends
+  struct Restore
+  {
+    fs::path where, scratch;
+    ~Restore()
+    {
+      std::error_code ignored;
+      fs::current_path(where, ignored);
+      fs::remove_all(scratch, ignored);
+    }
+  } restore{fs::current_path(), scratch};
   fs::current_path(scratch);
 
   std::vector<fs::path> files;
@@ -118,6 +132,8 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
       why = "not one line of input error";
     else if (outcome.status == 2 && lines[0].size() > 400)
       why = "a message of " + std::to_string(lines[0].size()) + " characters";
+    else if (outcome.status == 2 && outcome.error.find("> of file <") != std::string::npos)
+      why = "deal.II's location is left in the message";
     else if (outcome.status == 2 && !must_name.empty() &&
              outcome.error.find(must_name) == std::string::npos)
       why = "the message does not name '" + must_name + "'";
@@ -209,6 +225,8 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
       damaged("binary bytes", text + "\x01\xfe\xff garbage\n");
       damaged("byte-order mark", "\xEF\xBB\xBF" + text);
       damaged("a line of nonsense", text + "this is not a statement\n");
+      damaged("a 1e5-character subsection", text + "subsection " + huge + "\nend\n");
+      damaged("a 1e5-character entry name", text + "set " + huge + " = 1\n");
       // truncation in the middle of the last set line: its value is cut short, which
       // may still be valid, so only a crash, a long message or a write fails it
       const auto cut = text.rfind("set ");
@@ -242,7 +260,5 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
     }
   std::cout << files.size() << " files, " << cases << " cases, " << refused
             << " refused, " << problems << " problems" << std::endl;
-  fs::current_path(source);
-  fs::remove_all(scratch);
   EXPECT_EQ(problems, 0u);
 }

@@ -104,13 +104,14 @@ TEST(OutputDirectory, ANewRunReplacesTheListedFilesOfTheLastOrRefuses)
   std::getline(listed, line);
   EXPECT_EQ(line, "convergence.csv");
 
-  // a folder of an older version's run (no list): its known files count as a run
+  // a folder of an older version's run (no list): its known file names are enough to
+  // refuse, but not to remove anything (they may be the user's)
   fs::remove(folder / OutputDirectory::manifest_name);
   parameters.overwrite = false;
   EXPECT_THROW(OutputDirectory(parameters).create(), InputError);
   parameters.overwrite = true;
   OutputDirectory(parameters).create();
-  EXPECT_FALSE(exists("convergence.csv"));
+  EXPECT_TRUE(exists("convergence.csv"));
   EXPECT_TRUE(exists("notes.txt"));
   fs::remove_all(root);
 }
