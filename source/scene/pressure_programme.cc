@@ -2,6 +2,8 @@
 #include <softgrain/base/parameter_helpers.h>
 #include <softgrain/scene/pressure_programme.h>
 
+#include <string>
+
 #include <cmath>
 
 namespace softgrain
@@ -41,8 +43,10 @@ namespace softgrain
         const double       high = prm.get_double("Maximum P over E");
         const unsigned int n    = prm.get_integer("Number of levels");
         if (high < low)
-          throw InputError("Pressure programme/Maximum P over E must not be below the "
-                           "minimum");
+          throw InputError(
+              "parameter 'Pressure programme/Minimum P over E' = " + std::to_string(low) +
+              " is above 'Pressure programme/Maximum P over E' = " +
+              std::to_string(high));
         for (unsigned int i = 0; i < n; ++i)
           levels.push_back(n == 1 ? low
                                   : low * std::pow(high / low, double(i) / (n - 1)));

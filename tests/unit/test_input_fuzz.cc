@@ -3,8 +3,12 @@
 // ends with exit 0 (still valid) or exit 2 with one line naming what is wrong, and
 // nothing may appear in the output directory.
 #include <softgrain/app/command_line.h>
+#include <softgrain/scene/scene.h>
 
 #include <deal.II/base/utilities.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
 
 #include <gtest/gtest.h>
 
@@ -13,7 +17,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -132,7 +138,8 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
       why = "not one line of input error";
     else if (outcome.status == 2 && lines[0].size() > 400)
       why = "a message of " + std::to_string(lines[0].size()) + " characters";
-    else if (outcome.status == 2 && outcome.error.find("> of file <") != std::string::npos)
+    else if (outcome.status == 2 &&
+             outcome.error.find("> of file <") != std::string::npos)
       why = "deal.II's location is left in the message";
     else if (outcome.status == 2 && !must_name.empty() &&
              outcome.error.find(must_name) == std::string::npos)
@@ -165,8 +172,34 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
       {"NaN", "nan"},
       {"inf", "inf"},
       {"empty", ""},
-      {"fraction", "2.5x"},
+      {"trailing junk", "2.5x"},
+      {"fraction", "2.5"},
       {"1e5 characters", huge}};
+  // which parameters are integers: a fraction must be refused there
+  std::set<std::string> integers;
+  {
+    dealii::ParameterHandler prm;
+    softgrain::scenes::declare_parameters(prm);
+    std::stringstream json;
+    prm.print_parameters(json, dealii::ParameterHandler::JSON);
+    boost::property_tree::ptree tree;
+    boost::property_tree::read_json(json, tree);
+    const std::function<void(const boost::property_tree::ptree &, const std::string &)>
+        walk = [&](const boost::property_tree::ptree &node, const std::string &path) {
+          for (const auto &[key, child] : node)
+            if (child.count("value") > 0)
+              {
+                if (child.get<std::string>("pattern_description").rfind("[Integer", 0) ==
+                    0)
+                  integers.insert(path + key);
+              }
+            else
+              walk(child, path + key + "/");
+        };
+    walk(tree, "");
+  }
+  ASSERT_GT(integers.count("Finite element/Polynomial degree"), 0u);
+
   for (const auto &file : files)
     {
       std::ifstream                  in(file, std::ios::binary);
@@ -176,10 +209,15 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
       const std::string              name  = fs::relative(file, source).string();
       ASSERT_EQ(check(text).status, 0) << name << " is not valid as shipped";
 
+      std::vector<std::string> subsections;
       for (std::size_t l = 0; l < lines.size(); ++l)
         {
           const std::string statement =
               dealii::Utilities::trim(lines[l].substr(0, lines[l].find('#')));
+          if (statement.rfind("subsection ", 0) == 0)
+            subsections.push_back(dealii::Utilities::trim(statement.substr(11)));
+          else if (statement == "end" && !subsections.empty())
+            subsections.pop_back();
           if (statement.rfind("set ", 0) != 0 || statement.find('=') == std::string::npos)
             continue;
           const std::string entry =
@@ -188,7 +226,11 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
               dealii::Utilities::trim(statement.substr(statement.find('=') + 1));
           // a number must stay a number in its range; a text (a path, a list, a
           // selection) may take some of these
-          const bool numeric = is_number(value);
+          const bool  numeric = is_number(value);
+          std::string full;
+          for (const auto &subsection : subsections)
+            full += subsection + "/";
+          const bool integer = integers.count(full + entry) > 0;
           for (const auto &[kind, replacement] : mutations)
             {
               // an empty Levels is the documented log-spaced range
@@ -199,7 +241,8 @@ TEST(InputFuzz, MutatedAndDamagedPrmFilesGetExitTwoWithANamedMessageAndTouchNoth
                      name + ":" + std::to_string(l + 1) + " " + entry + " = " +
                          replacement.substr(0, 20),
                      check(joined(mutated)),
-                     numeric && !(replacement.empty() && may_be_empty),
+                     numeric && !(replacement.empty() && may_be_empty) &&
+                         (kind != "fraction" || integer),
                      entry);
             }
         }
