@@ -96,7 +96,6 @@ namespace softgrain
   }
 } // namespace softgrain
 
-#include <fstream>
 #include <map>
 
 namespace softgrain
@@ -113,35 +112,14 @@ namespace softgrain
           {"Time integration/Density", "Material/Density"}};
       return moved;
     }
-
   } // namespace
 
   std::string
-  moved_parameter_message(const std::string &file,
-                          const unsigned int line,
-                          const std::string &entry)
+  moved_parameter_message(const std::string &where, const std::string &full_path)
   {
-    // the subsection path at that line, from the file's subsection / end lines
-    std::ifstream            in(file);
-    std::vector<std::string> path;
-    std::string              text;
-    for (unsigned int n = 1; n < line && std::getline(in, text); ++n)
-      {
-        const std::string statement =
-            dealii::Utilities::trim(text.substr(0, text.find('#')));
-        if (statement.rfind("subsection ", 0) == 0)
-          path.push_back(dealii::Utilities::trim(statement.substr(11)));
-        else if (statement == "end" && !path.empty())
-          path.pop_back();
-      }
-    std::string full;
-    for (const auto &name : path)
-      full += name + "/";
-    full += entry;
-    const auto moved = moved_parameters().find(full);
+    const auto moved = moved_parameters().find(full_path);
     if (moved == moved_parameters().end())
       return "";
-    return file + ":" + std::to_string(line) + ": parameter '" + full +
-           "' has moved to '" + moved->second + "'";
+    return where + ": parameter '" + full_path + "' has moved to '" + moved->second + "'";
   }
 } // namespace softgrain

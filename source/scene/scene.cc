@@ -128,7 +128,10 @@ namespace softgrain
           if (std::regex_search(head, undeclared_entry, undeclared))
             {
               const std::string entry = undeclared_entry[1];
-              const std::string moved = moved_parameter_message(file, line, entry);
+              const std::string path =
+                  (statement.path.empty() ? "" : statement.path + "/") + entry;
+              const std::string moved =
+                  moved_parameter_message(file + ":" + std::to_string(line), path);
               if (!moved.empty())
                 throw InputError(moved);
               throw InputError(where + "no parameter '" +

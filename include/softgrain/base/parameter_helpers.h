@@ -23,12 +23,9 @@ namespace softgrain
 
 namespace softgrain
 {
-  /// Where a parameter that moved now lives: @p moved_from "Subsection/Name" of a
-  /// parameter file's entry @p entry at @p line of @p file (1-based, the line that
-  /// deal.II could not parse because the entry is no longer declared there). Returns
-  /// the message naming the new place, or an empty string if the entry did not move.
+  /// Where a parameter that moved now lives: @p full_path "Subsection/Name" of an
+  /// entry that deal.II found undeclared at @p where ("file:line"). Returns the
+  /// message naming the new place, or an empty string if the entry did not move.
   std::string
-  moved_parameter_message(const std::string &file,
-                          unsigned int       line,
-                          const std::string &entry);
+  moved_parameter_message(const std::string &where, const std::string &full_path);
 } // namespace softgrain
