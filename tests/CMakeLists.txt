@@ -41,13 +41,16 @@ add_test(NAME cli.print_parameters_and_include
 add_test(NAME cli.signals
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_signals.sh $<TARGET_FILE:softgrain>
                  ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resume.sh $<TARGET_FILE:softgrain>
+                 ${CMAKE_SOURCE_DIR})
 # doc/parameters.md is what --print-parameters says (scripts/make_parameter_reference.py)
 add_test(NAME docs.parameter_reference_current
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
                  --check $<TARGET_FILE:softgrain>)
-set_tests_properties(cli.bad_input cli.print_parameters_and_include cli.signals
+set_tests_properties(cli.bad_input cli.print_parameters_and_include cli.signals cli.resume
                      docs.parameter_reference_current PROPERTIES LABELS "cli")
-set_tests_properties(cli.signals PROPERTIES TIMEOUT 600)
+set_tests_properties(cli.signals cli.resume PROPERTIES TIMEOUT 600)
 
 # the NLGS on Siconos' fc2d problems against Siconos' enumeration / Lemke solves
 # (skipped when SOFTGRAIN_FC2D_DIR or python3-siconos is absent)

@@ -4,6 +4,7 @@
 #include <softgrain/base/interruption.h>
 #include <softgrain/base/parameter_file.h>
 #include <softgrain/contact/nlgs_solver.h>
+#include <softgrain/io/checkpoint_file.h>
 #include <softgrain/scene/scene.h>
 
 #include <boost/property_tree/json_parser.hpp>
@@ -54,6 +55,8 @@ namespace softgrain
       err << "usage: softgrain FILE.prm       run the scene the file describes\n"
              "       softgrain --check FILE.prm   read the file and build its scene "
              "without running it\n"
+             "       softgrain --resume DIR   go on with the contact scene run whose "
+             "output folder is DIR, from its newest checkpoint\n"
              "       softgrain --print-parameters   every parameter with default, "
              "range and documentation\n"
              "       softgrain --solve-fc2d FILE.dat [--tolerance T] "
@@ -192,6 +195,37 @@ namespace softgrain
           }
         if (argc >= 2 && std::strcmp(argv[1], "--solve-fc2d") == 0)
           return solve_fc2d(argc, argv, out, err);
+        if (argc >= 2 && std::strcmp(argv[1], "--resume") == 0)
+          {
+            if (argc != 3)
+              throw InputError("--resume needs the output folder of the run");
+            const std::filesystem::path folder(argv[2]);
+            std::error_code             ec;
+            if (!std::filesystem::is_directory(folder, ec))
+              throw InputError("--resume '" + shortened(argv[2]) + "': no such folder");
+            if (!std::filesystem::exists(folder / "parameters.prm", ec) ||
+                !CheckpointFile::exists_in(folder.string()))
+              throw InputError("--resume '" + shortened(argv[2]) +
+                               "': not the folder of a run with a checkpoint (it needs "
+                               "parameters.prm and checkpoint.bin)");
+            dealii::ParameterHandler prm;
+            const ParameterFile      files =
+                scenes::read_parameter_file(prm, (folder / "parameters.prm").string());
+            // the folder as it is called now
+            prm.set("Output directory", folder.string());
+            std::unique_ptr<Scene> scene;
+            try
+              {
+                scene = scenes::create(prm);
+              }
+            catch (const InputError &error)
+              {
+                throw InputError(files.located(error.what()));
+              }
+            interruption::install();
+            scene->resume();
+            return 0;
+          }
         const bool check = argc == 3 && std::strcmp(argv[1], "--check") == 0;
         if (!check && (argc != 2 || argv[1][0] == '-'))
           {
@@ -211,11 +245,15 @@ namespace softgrain
       }
     catch (const Interrupted &stop)
       {
-        err << "softgrain: stopped by " << stop.what()
-            << "; the files written so far are kept (a contact scene's summary.json "
-               "covers its finished levels, with \"complete\": false). There is no "
-               "checkpoint to resume from yet: run the file again to start over"
-            << std::endl;
+        if (!stop.resume_folder.empty())
+          err << "softgrain: stopped by " << stop.what()
+              << "; checkpoint written, go on with: " << argv[0] << " --resume "
+              << stop.resume_folder << std::endl;
+        else
+          err << "softgrain: stopped by " << stop.what()
+              << "; the files written so far are kept. This run has no checkpoint: "
+                 "run the file again to start over"
+              << std::endl;
         return 128 + stop.signal;
       }
     catch (const InputError &error)

@@ -1,4 +1,5 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/io/checkpoint_file.h>
 #include <softgrain/io/output_directory.h>
 
 #include <algorithm>
@@ -77,10 +78,13 @@ namespace softgrain
     if (theirs.empty())
       return;
     if (!overwrite)
-      throw InputError("'Output directory' = '" + directory +
-                       "' holds the files of another run (" + theirs.front() +
-                       ", ...): set Output/Overwrite = true to replace them, or choose "
-                       "another folder");
+      throw InputError(
+          "'Output directory' = '" + directory + "' holds the files of another run (" +
+          theirs.front() + ", ...): set Output/Overwrite = true to replace them, " +
+          (CheckpointFile::exists_in(directory)
+               ? "go on with that run by 'softgrain --resume " + directory + "', "
+               : std::string()) +
+          "or choose another folder");
     if (!listed_run)
       return;
     // files first, then the folders they were in (deepest first), if left empty
@@ -98,6 +102,19 @@ namespace softgrain
     for (const auto &folder : folders)
       if (fs::is_empty(folder, ec))
         fs::remove(folder, ec);
+  }
+
+  void
+  OutputDirectory::reopen() const
+  {
+    std::error_code ec;
+    if (!fs::is_directory(directory, ec))
+      throw InputError("'" + directory + "' is not a folder of a run");
+    listed.clear();
+    std::ifstream in((fs::path(directory) / manifest_name).string());
+    for (std::string name; std::getline(in, name);)
+      if (inside(name))
+        listed.insert(name);
   }
 
   std::string

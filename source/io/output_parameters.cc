@@ -31,6 +31,19 @@ namespace softgrain
                       "(listed in its run_files.txt): true removes them all before "
                       "this run writes its first file, so the folder never holds a "
                       "mix of two runs; false refuses to run (exit 2).");
+    prm.declare_entry("Write checkpoints",
+                      "true",
+                      Patterns::Bool(),
+                      "Contact scenes: write the run's whole state to checkpoint.bin "
+                      "(and keep the one before as checkpoint.previous.bin) at the end "
+                      "of every level, every 'Checkpoint interval' and when stopped by "
+                      "SIGINT / SIGTERM, so that 'softgrain --resume DIR' goes on "
+                      "from it.");
+    prm.declare_entry("Checkpoint interval",
+                      "600",
+                      Patterns::Double(0, 1e9),
+                      "Wall time between two checkpoints inside a level; 0: only at "
+                      "the end of a level (and when stopped) [s].");
     prm.leave_subsection();
   }
 
@@ -39,9 +52,11 @@ namespace softgrain
   {
     directory = prm.get("Output directory");
     prm.enter_subsection("Output");
-    write_vtu         = prm.get_bool("Write VTU");
-    progress_interval = prm.get_integer("Progress interval");
-    overwrite         = prm.get_bool("Overwrite");
+    write_vtu           = prm.get_bool("Write VTU");
+    progress_interval   = prm.get_integer("Progress interval");
+    overwrite           = prm.get_bool("Overwrite");
+    checkpoints         = prm.get_bool("Write checkpoints");
+    checkpoint_interval = prm.get_double("Checkpoint interval");
     prm.leave_subsection();
   }
 } // namespace softgrain

@@ -1,10 +1,13 @@
 #include <softgrain/analysis/body_overlap.h>
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/interruption.h>
 #include <softgrain/body/body_meshes.h>
+#include <softgrain/io/checkpoint_file.h>
 #include <softgrain/io/csv_table.h>
 #include <softgrain/io/json_summary.h>
 #include <softgrain/io/level_output.h>
 #include <softgrain/io/row_table.h>
+#include <softgrain/io/state_archive.h>
 #include <softgrain/scene/isotropic_compression_scene.h>
 
 #include <deal.II/base/multithread_info.h>
@@ -192,12 +195,62 @@ namespace softgrain
     LevelOutput              files(output);
     std::vector<LevelResult> levels;
     const auto              &P = common.programme.levels;
-    for (std::size_t l = 0; l < P.size(); ++l)
+    // a resumed run: everything as it stood at the checkpoint
+    unsigned int first_level    = 0;
+    double       seconds_before = 0;
+    if (!checkpoint_payload.empty())
       {
+        try
+          {
+            std::istringstream              in(checkpoint_payload);
+            boost::archive::binary_iarchive ar(in, state_archive_flags);
+            std::string                     fingerprint;
+            ar &fingerprint &first_level &levels &seconds_before &files &integrator
+                &time_steps &runner;
+          }
+        catch (const boost::archive::archive_exception &e)
+          {
+            throw InputError("the checkpoint in '" + output.path() +
+                             "' cannot be read: " + e.what());
+          }
+        if (first_level > P.size() || levels.size() != first_level)
+          throw InputError("the checkpoint in '" + output.path() +
+                           "' does not fit the pressure programme");
+        if (log && first_level == P.size())
+          *log << "the run was complete: its summary is written again" << std::endl;
+        else if (log)
+          *log << "resuming at level " << first_level + 1
+               << (runner.in_level() ? " (in the middle of it)" : "") << " after "
+               << seconds_before << " s of the run" << std::endl;
+      }
+    // checkpoints between steps: every 'Checkpoint interval' and when stopped
+    dealii::Timer since_checkpoint;
+    const auto    checkpoint_now = [&](const unsigned int next_level) {
+      write_checkpoint(next_level,
+                       levels,
+                       seconds_before + timer.wall_time(),
+                       files,
+                       integrator,
+                       time_steps,
+                       runner);
+      since_checkpoint.restart();
+    };
+    unsigned int current_level = first_level;
+    const auto   between_steps = [&]() {
+      if (!write_files || !common.output.checkpoints)
+        return;
+      const bool due = common.output.checkpoint_interval > 0 &&
+                       since_checkpoint.wall_time() >= common.output.checkpoint_interval;
+      if (due || interruption::requested())
+        checkpoint_now(current_level);
+    };
+    for (std::size_t l = first_level; l < P.size(); ++l)
+      {
+        current_level = l;
         dealii::Timer level_timer;
         LevelResult   row;
         row.applied_P_over_E = P[l];
-        row.run              = runner.run(l, l == 0 ? P[0] : P[l - 1], P[l]);
+        row.run = runner.run(l, l == 0 ? P[0] : P[l - 1], P[l], between_steps);
 
         // --- measurements at equilibrium
         row.P_over_E = walls.contact_pressure(integrator.wall_contact_forces()) / E;
@@ -229,17 +282,39 @@ namespace softgrain
           {
             // the results so far: a run that fails or is stopped later keeps them
             write_statistics(levels);
-            write_summary(levels, timer.wall_time(), false);
+            write_summary(levels, seconds_before + timer.wall_time(), false);
             if (common.output.write_vtu)
               files.write_vtu(l + 1, written);
             if (l == 0 || l + 1 == P.size())
               files.write_snapshot(
                   l == 0 ? "first" : "last", l + 1, row.P_over_E, written, walls.walls());
+            if (common.output.checkpoints)
+              checkpoint_now(l + 1);
           }
         if (log)
-          log_level(l, P.size(), row, timer.wall_time());
+          log_level(l, P.size(), row, seconds_before + timer.wall_time());
       }
+    run_seconds = seconds_before + timer.wall_time();
     return levels;
+  }
+
+  void
+  IsotropicCompressionScene::write_checkpoint(const unsigned int              next,
+                                              const std::vector<LevelResult> &levels,
+                                              const double                    seconds,
+                                              const LevelOutput              &files,
+                                              const MoreauJeanIntegrator     &integrator,
+                                              const TimeStepController       &time_steps,
+                                              const LevelRunner &runner) const
+  {
+    std::ostringstream out;
+    {
+      boost::archive::binary_oarchive ar(out, state_archive_flags);
+      const std::string fingerprint = CheckpointFile::parameters_key(parameters_used);
+      ar << fingerprint << next << levels << seconds << files << integrator << time_steps
+         << runner;
+    }
+    CheckpointFile::write(output, out.str());
   }
 
   void
@@ -350,9 +425,49 @@ namespace softgrain
         }
       output.write_atomically("sample.csv", table.to_string());
     }
-    dealii::Timer timer;
-    const auto    levels = compress(true);
-    write_summary(levels, timer.wall_time(), true);
+    run_levels();
+  }
+
+  void
+  IsotropicCompressionScene::run_levels()
+  {
+    try
+      {
+        const auto levels = compress(true);
+        write_summary(levels, run_seconds, true);
+      }
+    catch (Interrupted &stop)
+      {
+        if (common.output.checkpoints)
+          stop.resume_folder = output.path();
+        throw;
+      }
+  }
+
+  void
+  IsotropicCompressionScene::resume()
+  {
+    output.reopen();
+    const auto loaded = CheckpointFile::read_newest(output.path());
+    {
+      // before any body is built: a checkpoint of other parameters is refused at once
+      std::istringstream              in(loaded.payload);
+      boost::archive::binary_iarchive ar(in, state_archive_flags);
+      std::string                     fingerprint;
+      ar                             &fingerprint;
+      if (fingerprint != CheckpointFile::parameters_key(parameters_used))
+        throw InputError("the checkpoint in '" + output.path() +
+                         "' was written with other parameters than its "
+                         "parameters.prm holds now");
+    }
+    checkpoint_payload = loaded.payload;
+    if (log)
+      {
+        for (const auto &why : loaded.rejected)
+          *log << "not used: " << why << std::endl;
+        *log << "resuming from " << loaded.file << std::endl;
+      }
+    run_levels();
   }
 
   void

@@ -52,22 +52,38 @@ namespace softgrain
   }
 
   LevelRunner::Statistics
-  LevelRunner::run(const unsigned int index, const double previous, const double target)
+  LevelRunner::run(const unsigned int  index,
+                   const double        previous,
+                   const double        target,
+                   const BetweenSteps &between_steps)
   {
     dealii::Timer timer;
-    Statistics    level;
-    time_steps.start_level();
-    const bool pressure_controlled = walls.pressure_controlled();
-    double     stage               = previous;
+    if (!resumed)
+      {
+        level = Statistics();
+        time_steps.start_level();
+        stage = previous;
+        test.reset();
+      }
+    resumed                          = false;
+    const double seconds_before      = level.seconds;
+    const bool   pressure_controlled = walls.pressure_controlled();
     do
       {
-        stage = pressure_controlled ? std::min(target, max_stage_ratio * stage) : 0.0;
-        walls.set_pressure(stage * E);
-        EquilibriumTest test(criterion, walls, length_scale, time_steps.nominal_step());
-        bool            balanced = false;
+        if (!test)
+          {
+            // a new stage (a level resumed in the middle goes on with its own)
+            stage = pressure_controlled ? std::min(target, max_stage_ratio * stage) : 0.0;
+            walls.set_pressure(stage * E);
+            test.emplace(criterion, walls, length_scale, time_steps.nominal_step());
+          }
+        bool balanced = false;
         while (!balanced)
           {
             // between two steps: the step before is finished, its state consistent
+            level.seconds = seconds_before + timer.wall_time();
+            if (between_steps)
+              between_steps();
             if (interruption::requested())
               interruption::stop_if_requested("level " + std::to_string(index + 1) +
                                               ", after " + std::to_string(level.steps) +
@@ -101,7 +117,7 @@ namespace softgrain
             level.last = report;
             walls.update_lengths();
             time_steps.accepted();
-            balanced = test.walls_at_rest(walls, integrator.wall_contact_forces(), h);
+            balanced = test->walls_at_rest(walls, integrator.wall_contact_forces(), h);
             // the interior too: at rest, its stress is the walls'
             if (balanced && stage == target && criterion.granular_tolerance > 0)
               {
@@ -113,11 +129,12 @@ namespace softgrain
                   ++level.granular_rejections;
               }
             if (log && progress_interval > 0 && level.steps % progress_interval == 0)
-              print_progress(index, level, report, test);
+              print_progress(index, level, report, *test);
           }
+        test.reset();
       }
     while (stage < target);
-    level.seconds = timer.wall_time();
+    level.seconds = seconds_before + timer.wall_time();
     return level;
   }
 

@@ -29,6 +29,13 @@
 
 namespace softgrain
 {
+  void
+  Scene::resume()
+  {
+    throw InputError("this scene writes no checkpoints, so there is nothing to resume: "
+                     "run its prm file again");
+  }
+
   namespace scenes
   {
     void

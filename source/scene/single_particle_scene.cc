@@ -5,10 +5,13 @@
 #include <softgrain/analysis/richardson_extrapolation.h>
 #include <softgrain/analysis/single_particle_fit.h>
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/interruption.h>
 #include <softgrain/body/body_meshes.h>
+#include <softgrain/io/checkpoint_file.h>
 #include <softgrain/io/csv_table.h>
 #include <softgrain/io/json_summary.h>
 #include <softgrain/io/row_table.h>
+#include <softgrain/io/state_archive.h>
 #include <softgrain/scene/single_particle_scene.h>
 
 #include <deal.II/base/timer.h>
@@ -18,6 +21,7 @@
 #include <iomanip>
 #include <map>
 #include <ostream>
+#include <sstream>
 
 namespace softgrain
 {
@@ -100,6 +104,12 @@ namespace softgrain
       , common(prm)
       , log(log_)
   {
+    {
+      // the whole parameter set of the run, written beside its results
+      std::ostringstream text;
+      prm.print_parameters(text, dealii::ParameterHandler::OutputStyle::ShortPRM);
+      parameters_used = text.str();
+    }
     particle.parse(prm);
     study.parse(prm);
     threads.parse(prm);
@@ -244,11 +254,11 @@ namespace softgrain
   } // namespace
 
   SingleParticleScene::RunResult
-  SingleParticleScene::run_case(
-      const unsigned int                            k,
-      const unsigned int                            level,
-      LevelOutput                                  *files,
-      const std::function<void(const RunResult &)> &after_level) const
+  SingleParticleScene::run_case(const unsigned int                            k,
+                                const unsigned int                            level,
+                                LevelOutput                                  *files,
+                                const std::function<void(const RunResult &)> &after_level,
+                                const CaseCheckpoints *checkpoints) const
   {
     threads.apply();
     dealii::Timer timer;
@@ -316,12 +326,67 @@ namespace softgrain
                        granular_now,
                        common.output.progress_interval,
                        log);
-    for (std::size_t l = 0; l < programme.size(); ++l)
+    // a resumed case: everything as it stood at the checkpoint
+    unsigned int first_level    = 0;
+    double       seconds_before = 0;
+    if (checkpoints && !checkpoints->resume_from.empty())
       {
+        try
+          {
+            std::istringstream              in(checkpoints->resume_from);
+            boost::archive::binary_iarchive ar(in, state_archive_flags);
+            bool                            had_files = false;
+            ar &first_level &result &integrator &time_steps &runner &had_files;
+            if (had_files != (files != nullptr) || first_level > programme.size() ||
+                result.levels.size() != first_level)
+              throw InputError("the checkpoint in '" + output.path() +
+                               "' does not fit the scene");
+            if (files)
+              ar &*files;
+          }
+        catch (const boost::archive::archive_exception &e)
+          {
+            throw InputError("the checkpoint in '" + output.path() +
+                             "' cannot be read: " + e.what());
+          }
+        seconds_before = result.total_seconds;
+        if (log)
+          *log << "resuming at level " << first_level + 1
+               << (runner.in_level() ? " (in the middle of it)" : "") << " after "
+               << seconds_before << " s of the case" << std::endl;
+      }
+    const auto save = [&](const unsigned int next) {
+      std::ostringstream out;
+      {
+        boost::archive::binary_oarchive ar(out, state_archive_flags);
+        result.total_seconds = seconds_before + timer.wall_time();
+        const bool has_files = files != nullptr;
+        ar << next << result << integrator << time_steps << runner << has_files;
+        if (files)
+          ar << *files;
+      }
+      checkpoints->write(out.str());
+    };
+    dealii::Timer since_checkpoint;
+    unsigned int  current_level = first_level;
+    const auto    between_steps = [&]() {
+      if (!checkpoints)
+        return;
+      const bool due = checkpoints->interval > 0 &&
+                       since_checkpoint.wall_time() >= checkpoints->interval;
+      if (!due && !interruption::requested())
+        return;
+      save(current_level);
+      since_checkpoint.restart();
+    };
+    for (std::size_t l = first_level; l < programme.size(); ++l)
+      {
+        current_level = l;
         dealii::Timer level_timer;
         LevelResult   row;
         row.applied_P_over_E = programme[l];
-        row.run = runner.run(l, l == 0 ? programme[0] : programme[l - 1], programme[l]);
+        row.run              = runner.run(
+            l, l == 0 ? programme[0] : programme[l - 1], programme[l], between_steps);
         row.max_penetration = row.run.max_penetration / d;
         row.P_over_E    = walls.contact_pressure(integrator.wall_contact_forces()) / E;
         const double A  = body.current_volume(body.displacement());
@@ -335,12 +400,17 @@ namespace softgrain
           files->write_vtu(l + 1, {&body});
         if (after_level)
           {
-            result.total_seconds = timer.wall_time();
+            result.total_seconds = seconds_before + timer.wall_time();
             after_level(result);
+          }
+        if (checkpoints)
+          {
+            save(l + 1);
+            since_checkpoint.restart();
           }
         if (log)
           {
-            const double elapsed = timer.wall_time();
+            const double elapsed = seconds_before + timer.wall_time();
             *log << "  level " << std::setw(3) << l + 1 << "/" << programme.size()
                  << "  P/E " << std::setw(10) << std::setprecision(4) << row.P_over_E
                  << "  phi " << std::setw(8) << std::setprecision(6) << row.phi
@@ -365,22 +435,81 @@ namespace softgrain
       }
     else
       result.contact_edge_angle = contact_edge_angle(integrator, walls);
-    result.total_seconds = timer.wall_time();
+    result.total_seconds = seconds_before + timer.wall_time();
     return result;
   }
 
   void
-  SingleParticleScene::run_study() const
+  SingleParticleScene::write_checkpoint(const unsigned int            current,
+                                        const std::vector<RunResult> &done,
+                                        const std::string            &case_state) const
   {
-    std::vector<RunResult> runs;
-    for (std::size_t i = 0; i < study.cases.size(); ++i)
+    std::ostringstream out;
+    {
+      boost::archive::binary_oarchive ar(out, state_archive_flags);
+      const std::string fingerprint = CheckpointFile::parameters_key(parameters_used);
+      ar << fingerprint << current << done << case_state;
+    }
+    CheckpointFile::write(output, out.str());
+  }
+
+  void
+  SingleParticleScene::run_cases(const unsigned int     first_case,
+                                 std::vector<RunResult> runs,
+                                 const std::string     &case_state) const
+  {
+    const bool      keep = common.output.checkpoints;
+    CaseCheckpoints checkpoints;
+    checkpoints.interval    = common.output.checkpoint_interval;
+    checkpoints.resume_from = case_state;
+    unsigned int current    = first_case;
+    checkpoints.write       = [&](const std::string &state) {
+      write_checkpoint(current, runs, state);
+    };
+    try
       {
-        const auto [k, r] = study.cases[i];
-        if (log)
-          *log << "[" << i + 1 << "/" << study.cases.size() << "] k=" << k
-               << " refinement=" << r << std::endl;
-        runs.push_back(run_case(k, r));
+        if (!study.enabled())
+          {
+            // the results so far after every level: a run that fails at a level keeps
+            // the levels before it (summary.json says how many)
+            LevelOutput     files(output);
+            const RunResult run = run_case(
+                common.finite_element.degree,
+                common.mesh.refinement,
+                common.output.write_vtu ? &files : nullptr,
+                [this](const RunResult &so_far) {
+                  write_results(so_far, false);
+                },
+                keep ? &checkpoints : nullptr);
+            // with the end's contact-edge estimate, and the fit logged
+            write_results(run, true);
+            return;
+          }
+        for (std::size_t i = first_case; i < study.cases.size(); ++i)
+          {
+            current           = i;
+            const auto [k, r] = study.cases[i];
+            if (log)
+              *log << "[" << i + 1 << "/" << study.cases.size() << "] k=" << k
+                   << " refinement=" << r << std::endl;
+            runs.push_back(run_case(k, r, nullptr, {}, keep ? &checkpoints : nullptr));
+            checkpoints.resume_from.clear();
+            if (keep)
+              write_checkpoint(i + 1, runs, "");
+          }
+        write_study(runs);
       }
+    catch (Interrupted &stop)
+      {
+        if (keep)
+          stop.resume_folder = output.path();
+        throw;
+      }
+  }
+
+  void
+  SingleParticleScene::write_study(const std::vector<RunResult> &runs) const
+  {
     const auto &finest =
         *std::max_element(runs.begin(), runs.end(), [](auto &a, auto &b) {
           return a.dofs < b.dofs;
@@ -446,21 +575,46 @@ namespace softgrain
   SingleParticleScene::run()
   {
     output.create();
-    if (study.enabled())
+    output.write_atomically("parameters.prm", parameters_used);
+    run_cases(0, {}, "");
+  }
+
+  void
+  SingleParticleScene::resume()
+  {
+    output.reopen();
+    const auto loaded = CheckpointFile::read_newest(output.path());
+    if (log)
       {
-        run_study();
-        return;
+        for (const auto &why : loaded.rejected)
+          *log << "not used: " << why << std::endl;
+        *log << "resuming from " << loaded.file << std::endl;
       }
-    // the results so far after every level: a run that fails at a level keeps the
-    // levels before it (summary.json says how many)
-    LevelOutput     files(output);
-    const RunResult run = run_case(common.finite_element.degree,
-                                   common.mesh.refinement,
-                                   common.output.write_vtu ? &files : nullptr,
-                                   [this](const RunResult &so_far) {
-                                     write_results(so_far, false);
-                                   });
-    write_results(run, true); // with the end's contact-edge estimate, and the fit logged
+    std::string            case_state;
+    unsigned int           current = 0;
+    std::vector<RunResult> done;
+    try
+      {
+        std::istringstream              in(loaded.payload);
+        boost::archive::binary_iarchive ar(in, state_archive_flags);
+        std::string                     fingerprint;
+        ar >> fingerprint;
+        if (fingerprint != CheckpointFile::parameters_key(parameters_used))
+          throw InputError("the checkpoint in '" + output.path() +
+                           "' was written with other parameters than its "
+                           "parameters.prm holds now");
+        ar >> current >> done >> case_state;
+      }
+    catch (const boost::archive::archive_exception &e)
+      {
+        throw InputError("the checkpoint in '" + output.path() +
+                         "' cannot be read: " + e.what());
+      }
+    const std::size_t n_cases = study.enabled() ? study.cases.size() : 1;
+    if (current > n_cases || done.size() != (study.enabled() ? current : 0))
+      throw InputError("the checkpoint in '" + output.path() +
+                       "' does not fit the scene");
+    run_cases(current, std::move(done), case_state);
   }
 
   void

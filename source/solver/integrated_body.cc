@@ -1,3 +1,4 @@
+#include <softgrain/base/exceptions.h>
 #include <softgrain/solver/integrated_body.h>
 
 #include <deal.II/base/timer.h>
@@ -244,7 +245,12 @@ namespace softgrain
     const Vector<double>       &u           = deformable->displacement();
     const auto                 &constraints = deformable->hanging_node_constraints();
     Vector<double>              rhs(u.size());
-    const AssemblyStatus        status = deformable->assemble_serial(
+    // the tangent is overwritten here: a kept factorisation stays usable (its LDL^T
+    // is untouched), except with stiffness damping, whose kept steps multiply by the
+    // tangent too (an assembly that fails part-way would leave it half-written)
+    if (!keep && settings.stiffness_damping > 0)
+      reuse.invalidate();
+    const AssemblyStatus status = deformable->assemble_serial(
         u,
         DeadLoad<2>(),
         0.0,
@@ -357,6 +363,42 @@ namespace softgrain
                                   nullptr,
                                   &previous_force,
                                   nullptr);
+  }
+
+  void
+  IntegratedBody::rebuild_kept_factorisation(const MoreauJeanParameters &settings,
+                                             const double                length_scale)
+  {
+    compliance                = ComplianceCache();
+    double                h   = 0;
+    const Vector<double> *u_f = nullptr;
+    const Vector<double> *c_f = nullptr;
+    if (!reuse.kept(h, u_f, c_f))
+      return;
+    // the state it was assembled at (copies: factorise() records them anew)
+    const Vector<double> u_kept = *u_f, cells_kept = *c_f;
+    Vector<double>      &u     = deformable->displacement();
+    Vector<double>      &c     = deformable->cell_fields();
+    const Vector<double> u_now = u, cells_now = c;
+    u = u_kept;
+    c = cells_kept;
+    // assemble() also forms the residual (not used here) from v0, v and the previous
+    // force: sized and set so that it reads nothing stale
+    v0 = accepted_velocity;
+    v  = v0;
+    const Step         step{h, length_scale, false, &settings};
+    Vector<double>     residual(u.size());
+    const unsigned int shifts_before = shifts;
+    const bool         rebuilt       = assemble(step, false, residual) && factorise(step);
+    shifts                           = shifts_before;
+    factorisations                   = 0;
+    u                                = u_now;
+    c                                = cells_now;
+    start_linearised                 = false;
+    if (!rebuilt)
+      throw SolverFailure("the kept factorisation of a body could not be rebuilt from "
+                          "the checkpoint (" +
+                          why + ")");
   }
 
   void

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SIGINT / SIGTERM: the run stops between two steps, keeps its results so far
-# (statistics.csv, summary.json with "complete": false), says so in one line and exits
-# with 128 + the signal's number (130, 143).
+# (statistics.csv, summary.json with "complete": false), writes a checkpoint, says in
+# one line how to go on and exits with 128 + the signal's number (130, 143). That the
+# resumed run ends as the uninterrupted one is tests/cli/test_resume.sh.
 set -u
 softgrain="$1"
 source_dir="$2"
@@ -34,8 +35,8 @@ stop_and_check() { # name, prm file, signal, expected status
   if [ "$status" != "$expected" ]; then
     echo "FAIL $name: exit status $status, expected $expected"; cat "$work/$name.err"
     failures=$((failures+1))
-  elif [ "$(wc -l < "$work/$name.err")" != 1 ] || ! grep -q "stopped by SIG$signal at level .*; the files written so far are kept" "$work/$name.err"; then
-    echo "FAIL $name: expected one line 'stopped by SIG$signal at level ...':"; cat "$work/$name.err"
+  elif [ "$(wc -l < "$work/$name.err")" != 1 ] || ! grep -q "stopped by SIG$signal at level .*; checkpoint written, go on with: $softgrain --resume $out\$" "$work/$name.err"; then
+    echo "FAIL $name: expected one line 'stopped by SIG$signal at level ...; checkpoint written, go on with: ... --resume $out':"; cat "$work/$name.err"
     failures=$((failures+1))
   elif ! grep -q '"complete": false' "$out/summary.json" || [ ! -s "$out/statistics.csv" ]; then
     echo "FAIL $name: no summary so far"; failures=$((failures+1))

@@ -31,6 +31,14 @@ namespace softgrain
     double       sigma_l  = 0; ///< <f . l> / d^2 over the pairs [Pa]
     double       eps_l    = 0; ///< <ln(|l| / (r_i + r_j))> over the pairs [-]
     double       branch_length = 0; ///< <|l|> over the pairs [m]
+
+    /// all of it (checkpoints)
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &sigma &pressure &pairs &rattlers &Z &sigma_l &eps_l &branch_length;
+    }
   };
 
   /// Sums the node contacts of each particle pair into one pair force, and forms the

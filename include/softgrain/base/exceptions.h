@@ -32,6 +32,9 @@ namespace softgrain
     {
     }
     int signal;
+    /// the output folder of a run that wrote a checkpoint when stopped (softgrain
+    /// --resume goes on from it); empty: none
+    std::string resume_folder;
   };
 
   /// The human-readable part of an exception: for deal.II exceptions only the

@@ -33,6 +33,15 @@ namespace softgrain
     /// mortar: the reference length w_a of the node's row, so that force / weight is
     /// the nominal traction [m]; node to segment: 0
     double weight = 0;
+
+    /// all of it (checkpoints)
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &body &node &wall &other &segment &xi &normal &r[0] & r[1] & force[0] &
+          force[1] & gap                               &weight;
+    }
   };
 
   /// One term of a contact's H: the velocity of boundary node (body, node) times

@@ -64,6 +64,15 @@ namespace softgrain
     /// it during a step of length @p h.
     double
     prescribed_velocity(double h) const;
+
+    /// all of it (checkpoints)
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &name &normal &position &velocity &mode &mass &friction &pressure &length &target
+          &speed;
+    }
   };
 
   /// The prm subsection "Walls": mode, mass, friction and speed shared by the four

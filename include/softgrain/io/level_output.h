@@ -33,6 +33,14 @@ namespace softgrain
                    const std::vector<const DeformableBody<2> *> &bodies,
                    const std::vector<RigidWall>                 &box) const;
 
+    /// the VTU files written so far (checkpoints)
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &datasets &n_parts;
+    }
+
   private:
     const OutputDirectory                      *output;
     std::vector<std::pair<double, std::string>> datasets; ///< (level, file)

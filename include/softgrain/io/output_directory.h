@@ -25,6 +25,11 @@ namespace softgrain
     void
     create() const;
 
+    /// The folder of a run to resume: it must exist; its run_files.txt is read as the
+    /// names listed so far, and nothing is removed. Throws InputError if it is missing.
+    void
+    reopen() const;
+
     /// Path of a file inside the folder, which the run is about to write (listed in
     /// run_files.txt).
     std::string

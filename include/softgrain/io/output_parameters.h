@@ -14,6 +14,8 @@ namespace softgrain
     bool         write_vtu         = false;
     unsigned int progress_interval = 100;  ///< steps between progress lines, 0: none
     bool         overwrite         = true; ///< replace another run's files, or refuse
+    bool         checkpoints       = true; ///< contact scenes: write checkpoints
+    double checkpoint_interval     = 600;  ///< wall time between two, 0: levels' ends [s]
 
     /// the parameters as @p prm holds them
     static OutputParameters

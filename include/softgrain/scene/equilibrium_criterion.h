@@ -72,12 +72,27 @@ namespace softgrain
       return motion_over_d;
     }
 
+    /// the state (checkpoints); the criterion comes from the prm file
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &history &previous_pressure &force_imbalance &motion_over_d;
+    }
+
   private:
     /// the time since the stage began and the box at that time
     struct Record
     {
       double                time = 0, width = 0, height = 0;
       std::array<double, 4> positions{};
+
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &time &width &height &positions;
+      }
     };
 
     const EquilibriumCriterion &criterion;

@@ -4,6 +4,7 @@
 #include <softgrain/analysis/granular_stress.h>
 #include <softgrain/base/thread_limit.h>
 #include <softgrain/contact/body_contact.h>
+#include <softgrain/io/level_output.h>
 #include <softgrain/io/output_directory.h>
 #include <softgrain/scene/contact_scene_parameters.h>
 #include <softgrain/scene/disk_packing.h>
@@ -42,6 +43,14 @@ namespace softgrain
       unsigned int            node_contacts = 0;
       LevelRunner::Statistics run; ///< steps, cuts, solver work of the level
       double seconds = 0;          ///< the level's wall time, measurements included
+
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &applied_P_over_E &P_over_E &granular &phi &phi_fe &max_area_change
+            &max_penetration &penetration &max_overlap &node_contacts &run &seconds;
+      }
     };
 
     /// Parses, checks and places the sample (throws InputError); touches no file.
@@ -49,6 +58,11 @@ namespace softgrain
 
     void
     run() override;
+
+    /// Goes on with the run whose folder is the Output directory from its newest
+    /// valid checkpoint (the scene built from that folder's parameters.prm).
+    void
+    resume() override;
 
     /// The compression. With @p write_files (run() does it) statistics.csv and
     /// summary.json (with "complete": false) are rewritten after every level, and
@@ -83,8 +97,26 @@ namespace softgrain
               const LevelResult &row,
               double             elapsed) const;
 
-    OutputDirectory                 output;
-    std::string                     parameters_used; ///< written to parameters.prm
+    /// compress(true) and the summary; a stop by a signal says how to resume
+    void
+    run_levels();
+    /// the checkpoint of the level loop: next level @p next (in the middle of it if
+    /// the runner is), the rows so far, the seconds so far, the state of everything
+    void
+    write_checkpoint(unsigned int                    next,
+                     const std::vector<LevelResult> &levels,
+                     double                          seconds,
+                     const LevelOutput              &files,
+                     const MoreauJeanIntegrator     &integrator,
+                     const TimeStepController       &time_steps,
+                     const LevelRunner              &runner) const;
+
+    OutputDirectory output;
+    std::string     parameters_used; ///< written to parameters.prm
+    /// resume(): the checkpoint's payload, loaded by compress()
+    std::string checkpoint_payload;
+    /// the run's wall time, the part before a resume included [s]
+    double                          run_seconds = 0;
     ContactSceneParameters          common;
     BodyContact::Parameters         body_contact;
     SampleParameters                sample_parameters;

@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <iosfwd>
+#include <optional>
 
 namespace softgrain
 {
@@ -40,7 +41,20 @@ namespace softgrain
       StepReport   last;                    ///< of the equilibrium step
       StepWork     work;                    ///< of all attempted steps
       double       seconds = 0;
+
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &steps &cuts &newton_iterations &mass_shifts &nlgs_sweeps &granular_rejections
+            &max_nlgs_error &max_penetration &last &work &seconds;
+      }
     };
+
+    /// Called between two steps of a level (the state is that of a finished step,
+    /// consistent): where a scene may write a checkpoint (serialize() then holds the
+    /// level so far). The runner asks for an interruption right after it.
+    using BetweenSteps = std::function<void()>;
 
     /// The granular state of the current contact forces, stresses over E.
     using GranularMeasure = std::function<GranularState()>;
@@ -60,8 +74,44 @@ namespace softgrain
     /// Level @p index (from 0) from the pressure @p previous to @p target (P/E). Without
     /// pressure walls (displacement control) there is one stage at zero pressure.
     /// Throws SolverFailure if the level does not reach equilibrium.
+    /// @p between_steps (may be empty) is called before every step. After a load
+    /// (serialize) in the middle of a level, the next run() of that level goes on from
+    /// where it stood.
     Statistics
-    run(unsigned int index, double previous, double target);
+    run(unsigned int        index,
+        double              previous,
+        double              target,
+        const BetweenSteps &between_steps = {});
+
+    /// Whether run() is in the middle of a level (called from between_steps).
+    bool
+    in_level() const
+    {
+      return test.has_value();
+    }
+
+    /// The level in progress (checkpoints): its stage, its equilibrium test and its
+    /// statistics so far; outside a level, only that there is none.
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      bool running = test.has_value();
+      ar  &running;
+      if (!running)
+        {
+          test.reset();
+          resumed = false;
+          return;
+        }
+      ar &stage &level;
+      if constexpr (Archive::is_loading::value)
+        {
+          test.emplace(criterion, walls, length_scale, time_steps.nominal_step());
+          resumed = true;
+        }
+      ar &*test;
+    }
 
   private:
     void
@@ -78,5 +128,10 @@ namespace softgrain
     GranularMeasure             granular;
     unsigned int                progress_interval;
     std::ostream               *log;
+    // the level in progress
+    double                         stage = 0;
+    Statistics                     level;
+    std::optional<EquilibriumTest> test;            ///< of the stage in progress, if any
+    bool                           resumed = false; ///< loaded in the middle of a level
   };
 } // namespace softgrain

@@ -18,6 +18,11 @@ namespace softgrain
     virtual ~Scene() = default;
     virtual void
     run() = 0;
+    /// Goes on with an earlier run of this scene from its checkpoint (softgrain
+    /// --resume DIR, the scene built from DIR/parameters.prm). The scenes that write
+    /// none say so (InputError).
+    virtual void
+    resume();
   };
 
   namespace scenes

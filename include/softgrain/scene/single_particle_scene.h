@@ -61,6 +61,14 @@ namespace softgrain
       LevelRunner::Statistics run;                 ///< steps, cuts, solver work
       double                  seconds = 0;
       std::vector<Point<2>>   shape; ///< boundary node positions at equilibrium
+
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &applied_P_over_E &P_over_E &phi &area_change &max_penetration &run &seconds
+            &shape;
+      }
     };
 
     struct RunResult
@@ -78,6 +86,25 @@ namespace softgrain
       /// against Hertz's p0 sqrt(1 - x^2 / a^2), and the profile (x, p_h, p)
       double                             hertz_pressure_error = 0;
       std::vector<std::array<double, 3>> hertz_profile;
+
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &degree &refinement &cells &dofs &levels &phi_0 &total_seconds
+            &hertz_half_width &approach &contact_nodes &contact_edge_angle
+                &hertz_pressure_error &hertz_profile;
+      }
+    };
+
+    /// How run_case() writes checkpoints and resumes: @p write gets the case's state
+    /// (an opaque payload) between two steps when due and after every level;
+    /// @p resume_from is such a state to go on from (empty: from the start).
+    struct CaseCheckpoints
+    {
+      std::function<void(const std::string &case_state)> write;
+      std::string                                        resume_from;
+      double                                             interval = 0; ///< [s], 0: none
     };
 
     /// Parses and checks everything (throws InputError); touches no file.
@@ -86,6 +113,11 @@ namespace softgrain
     void
     run() override;
 
+    /// Goes on with the run (or the refinement study) whose folder is the Output
+    /// directory from its newest valid checkpoint.
+    void
+    resume() override;
+
     /// One compression at degree @p k and refinement @p level (global refinements, or
     /// with 'Study refines = contact edges' the layers of refinement at the contact
     /// edges); VTU per level into @p files if given.
@@ -93,7 +125,8 @@ namespace softgrain
     run_case(unsigned int                                  k,
              unsigned int                                  level,
              LevelOutput                                  *files       = nullptr,
-             const std::function<void(const RunResult &)> &after_level = {}) const;
+             const std::function<void(const RunResult &)> &after_level = {},
+             const CaseCheckpoints                        *checkpoints = nullptr) const;
 
     const std::vector<double> &
     pressure_levels() const
@@ -109,8 +142,20 @@ namespace softgrain
               unsigned int                 level,
               unsigned int                 local,
               const NeoHookeanPlaneStrain &law) const;
+    /// the run or the study from case @p first_case on, with the cases @p done before
+    /// it and the state @p case_state of case first_case (empty: from its start)
     void
-    run_study() const;
+    run_cases(unsigned int           first_case,
+              std::vector<RunResult> done,
+              const std::string     &case_state) const;
+    /// the study's tables from its cases
+    void
+    write_study(const std::vector<RunResult> &runs) const;
+    /// a checkpoint: the cases done, case @p current and its state
+    void
+    write_checkpoint(unsigned int                  current,
+                     const std::vector<RunResult> &done,
+                     const std::string            &case_state) const;
     void
     write_results(const RunResult &run, bool final) const;
 
@@ -121,7 +166,10 @@ namespace softgrain
                   const std::vector<double> &P,
                   bool                       final) const;
 
-    OutputDirectory        output;
+    OutputDirectory output;
+    std::string     parameters_used; ///< written to parameters.prm
+    /// resume(): the checkpoint's payload
+    std::string            checkpoint_payload;
     ContactSceneParameters common;
     Parameters             particle;
     RefinementStudy        study;

@@ -61,6 +61,14 @@ namespace softgrain
     bool
     cut();
 
+    /// the state (checkpoints); the parameters come from the prm file
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &h &h_cap &accepted_in_a_row &growth_interval;
+    }
+
   private:
     Parameters   settings;
     double       h, h_cap;

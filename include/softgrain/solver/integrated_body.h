@@ -112,6 +112,23 @@ namespace softgrain
     void
     restore();
 
+    /// The state between two steps (checkpoints): displacement, cell fields,
+    /// velocity, f_int for theta < 1, and the state a kept factorisation was assembled
+    /// at. After loading, rebuild_kept_factorisation() must follow.
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar & deformable->displacement() & deformable->cell_fields() &
+          accepted_velocity &previous_force &reuse;
+    }
+    /// After a restart: the kept factorisation assembled and factorised again at the
+    /// state it was made at (the same numbers as before the restart, so that the
+    /// steps that keep it go on as they would have), and an empty compliance cache.
+    /// Throws SolverFailure if it cannot be rebuilt.
+    void
+    rebuild_kept_factorisation(const MoreauJeanParameters &settings, double length_scale);
+
     bool
     ok() const
     {

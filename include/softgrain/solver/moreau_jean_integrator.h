@@ -1,5 +1,6 @@
 #pragma once
 
+#include <softgrain/base/exceptions.h>
 #include <softgrain/contact/contact_candidate.h>
 #include <softgrain/contact/contact_detection.h>
 #include <softgrain/contact/contact_solver.h>
@@ -10,6 +11,7 @@
 
 #include <memory>
 #include <set>
+#include <string>
 #include <vector>
 
 namespace softgrain
@@ -125,6 +127,13 @@ namespace softgrain
       return settings;
     }
 
+    /// The state between two steps (checkpoints): every body's, the walls', the last
+    /// step's contacts, wall forces and warm starts. Loading rebuilds the bodies' kept
+    /// factorisations.
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int);
+
   private:
     /// The candidates at the current state (ContactDetection::detect).
     std::vector<ContactCandidate>
@@ -165,4 +174,53 @@ namespace softgrain
     std::vector<double>                          wall_force;
     WarmStart                                    warm_start;
   };
+
+  template <class Archive>
+  void
+  MoreauJeanIntegrator::serialize(Archive &ar, const unsigned int)
+  {
+    unsigned int n = bodies.size();
+    ar          &n;
+    if (n != bodies.size())
+      throw InputError("the checkpoint holds " + std::to_string(n) +
+                       " bodies, the scene " + std::to_string(bodies.size()));
+    for (auto &body : bodies)
+      {
+        const unsigned int n_dofs = body->body().n_dofs();
+        body->serialize(ar, 0);
+        if (body->body().displacement().size() != n_dofs ||
+            body->velocity().size() != n_dofs)
+          throw InputError("the checkpoint's bodies have other DoFs than the scene's");
+        if constexpr (Archive::is_loading::value)
+          body->rebuild_kept_factorisation(settings, length_scale);
+      }
+    ar &walls &active &wall_force;
+    // the warm starts, as flat lists (boost has no std::tuple)
+    std::vector<long long> keys;
+    std::vector<double>    impulses;
+    if constexpr (Archive::is_saving::value)
+      for (const auto &[key, r] : warm_start)
+        {
+          keys.insert(keys.end(),
+                      {std::get<0>(key),
+                       std::get<1>(key),
+                       std::get<2>(key),
+                       std::get<3>(key),
+                       std::get<4>(key)});
+          impulses.insert(impulses.end(), {r[0], r[1]});
+        }
+    ar &keys &impulses;
+    if constexpr (Archive::is_loading::value)
+      {
+        warm_start.clear();
+        for (std::size_t c = 0; 5 * c + 4 < keys.size() && 2 * c + 1 < impulses.size();
+             ++c)
+          warm_start[ContactKey(keys[5 * c],
+                                keys[5 * c + 1],
+                                static_cast<int>(keys[5 * c + 2]),
+                                keys[5 * c + 3],
+                                keys[5 * c + 4])] =
+              Eigen::Vector2d(impulses[2 * c], impulses[2 * c + 1]);
+      }
+  }
 } // namespace softgrain

@@ -23,6 +23,17 @@ namespace softgrain
 
     StepWork &
     operator+=(const StepWork &other);
+
+    /// all of it (checkpoints)
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &contact_solves &nlgs_sweeps &active_set_iterations &primal_iterations
+          &active_set_factorisations &body_factorisations &assembly_seconds
+              &factorisation_seconds &condensation_seconds &detection_seconds
+                  &contact_seconds;
+    }
   };
 
   /// What one MoreauJeanIntegrator::step() did.
@@ -47,5 +58,15 @@ namespace softgrain
     /// penetrated by its end, or with its contacts relinearised at its end state
     unsigned int repeats = 0;
     StepWork     work; ///< of all attempts of the step, the repeated ones too
+
+    /// all of it (checkpoints)
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &converged &failure &newton_iterations &nlgs_error &candidates &active_contacts
+          &max_penetration &deepest_body &min_J &max_J &kinetic_energy
+              &max_body_kinetic_energy &most_kinetic_body &mass_shifts &repeats &work;
+    }
   };
 } // namespace softgrain

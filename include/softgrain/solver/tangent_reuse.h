@@ -41,6 +41,25 @@ namespace softgrain
       valid = false;
     }
 
+    /// Whether a factorisation is kept, and the step length and state it was
+    /// assembled at (@p h, @p u, @p cells): what rebuilds it after a restart.
+    bool
+    kept(double &h, const Vector<double> *&u, const Vector<double> *&cells) const
+    {
+      h     = factor_h;
+      u     = &factor_u;
+      cells = &factor_cells;
+      return valid;
+    }
+
+    /// the state (checkpoints)
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &valid &factor_h &factor_u &factor_cells;
+    }
+
   private:
     bool           valid    = false;
     double         factor_h = 0;
