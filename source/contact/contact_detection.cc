@@ -2,6 +2,8 @@
 #include <softgrain/contact/contact_detection.h>
 #include <softgrain/contact/mortar_coupling.h>
 
+#include <deal.II/base/quadrature_lib.h>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -9,9 +11,40 @@
 
 namespace softgrain
 {
+  namespace
+  {
+    /// a candidate of boundary point @p point of body @p body against wall @p w, with
+    /// the gap offset @p gap0, without its terms
+    ContactCandidate
+    wall_candidate(const unsigned int body,
+                   const unsigned int point,
+                   const unsigned int w,
+                   const RigidWall   &wall,
+                   const double       gap0)
+    {
+      ContactCandidate c;
+      c.contact.body   = body;
+      c.contact.node   = point;
+      c.contact.wall   = w;
+      c.contact.normal = wall.normal;
+      c.gap0           = gap0;
+      c.mu             = wall.friction;
+      return c;
+    }
+  } // namespace
+
   ContactDetection::ContactDetection(const Settings &settings_)
       : settings(settings_)
   {
+    if (settings.discretisation.points_to_curve())
+      {
+        const dealii::QGaussLobatto<1> points(settings.discretisation.points_per_face +
+                                              1);
+        for (unsigned int q = 0; q < points.size(); ++q)
+          if (points.point(q)[0] < 1 - 1e-12)
+            sample_xi.push_back(points.point(q)[0]);
+        std::sort(sample_xi.begin(), sample_xi.end());
+      }
   }
 
   std::vector<ContactCandidate>
@@ -52,31 +85,29 @@ namespace softgrain
           if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end())
             pairs.push_back(pair);
         }
+    const PairSearch search{bodies, h, reach, forced, too_deep, candidates};
     // mortar: the finer boundary of a pair is the slave (its nodes carry the
     // multipliers), the lower index on a tie; one pass, no master/slave bias to undo
     for (const auto &[i, j] : pairs)
       {
+        if (settings.discretisation.points_to_curve())
+          {
+            add_point_candidates(search, i, j, boxes[j]);
+            if (settings.body_contact.two_passes)
+              add_point_candidates(search, j, i, boxes[i]);
+            continue;
+          }
         if (settings.discretisation.mortar())
           {
             const bool j_finer = bodies[j].curve->mean_face_length() <
                                  bodies[i].curve->mean_face_length() * (1 - 1e-9);
             const unsigned int slave = j_finer ? j : i, master = j_finer ? i : j;
-            add_mortar_candidates(bodies,
-                                  slave,
-                                  master,
-                                  h,
-                                  reach,
-                                  boxes[master],
-                                  forced,
-                                  too_deep,
-                                  candidates);
+            add_mortar_candidates(search, slave, master, boxes[master]);
             continue;
           }
-        add_body_candidates(
-            bodies, i, j, h, reach, boxes[j], forced, too_deep, candidates);
+        add_body_candidates(search, i, j, boxes[j]);
         if (settings.body_contact.two_passes)
-          add_body_candidates(
-              bodies, j, i, h, reach, boxes[i], forced, too_deep, candidates);
+          add_body_candidates(search, j, i, boxes[i]);
       }
     return candidates;
   }
@@ -104,6 +135,12 @@ namespace softgrain
         else if (wall.mode == RigidWall::Mode::velocity)
           approach = std::max(wall.prescribed_velocity(h), 0.0);
         wall_reach[w] += h * approach;
+      }
+    if (settings.discretisation.points_to_curve())
+      {
+        for (unsigned int b = 0; b < bodies.size(); ++b)
+          add_point_wall_candidates(bodies, b, walls, wall_reach, h, forced, candidates);
+        return;
       }
     for (unsigned int b = 0; b < bodies.size(); ++b)
       for (unsigned int a = 0; a < bodies[b].position.size(); ++a)
@@ -136,15 +173,10 @@ namespace softgrain
               if (g < wall_reach[w] + 2 * h * std::max(-rate, 0.0) ||
                   forced.count({b, a, static_cast<int>(w)}) > 0)
                 {
-                  ContactCandidate c;
-                  c.contact.body   = b;
-                  c.contact.node   = a;
-                  c.contact.wall   = w;
-                  c.contact.normal = walls[w].normal;
-                  c.gap0           = g + h * (1 - settings.theta) * rate;
-                  c.mu             = walls[w].friction;
-                  c.n_terms        = 1;
-                  c.terms[0]       = {b, a, 1.0, {}};
+                  ContactCandidate c = wall_candidate(
+                      b, a, w, walls[w], g + h * (1 - settings.theta) * rate);
+                  c.n_terms  = 1;
+                  c.terms[0] = {b, a, 1.0, {}};
                   if (mortar)
                     {
                       c.contact.weight = row.weight;
@@ -159,16 +191,12 @@ namespace softgrain
   }
 
   void
-  ContactDetection::add_body_candidates(const std::vector<BoundaryKinematics> &bodies,
-                                        const unsigned int                     i,
-                                        const unsigned int                     j,
-                                        const double                           h,
-                                        const double                           reach,
-                                        const dealii::BoundingBox<2>          &box_j,
-                                        const std::set<NodeAntagonist>        &forced,
-                                        double                                *too_deep,
-                                        std::vector<ContactCandidate> &candidates) const
+  ContactDetection::add_body_candidates(const PairSearch             &search,
+                                        const unsigned int            i,
+                                        const unsigned int            j,
+                                        const dealii::BoundingBox<2> &box_j) const
   {
+    const auto &[bodies, h, reach, forced, too_deep, candidates] = search;
     const double                 alert   = settings.alert_distance;
     const std::vector<Point<2>> &polygon = bodies[j].position;
     const unsigned int           n_j     = polygon.size();
@@ -256,16 +284,12 @@ namespace softgrain
   }
 
   void
-  ContactDetection::add_mortar_candidates(const std::vector<BoundaryKinematics> &bodies,
-                                          const unsigned int                     i,
-                                          const unsigned int                     j,
-                                          const double                           h,
-                                          const double                           reach,
-                                          const dealii::BoundingBox<2>          &box_j,
-                                          const std::set<NodeAntagonist>        &forced,
-                                          double                                *too_deep,
-                                          std::vector<ContactCandidate> &candidates) const
+  ContactDetection::add_mortar_candidates(const PairSearch             &search,
+                                          const unsigned int            i,
+                                          const unsigned int            j,
+                                          const dealii::BoundingBox<2> &box_j) const
   {
+    const auto &[bodies, h, reach, forced, too_deep, candidates] = search;
     const double                 alert  = settings.alert_distance;
     const BoundaryCurve         &slave  = *bodies[i].curve;
     const BoundaryCurve         &master = *bodies[j].curve;
@@ -354,6 +378,156 @@ namespace softgrain
           c.terms[c.n_terms++] = {j, b, -1.0, m};
         c.gap0 = row.gap + h * (1 - settings.theta) * rate;
         candidates.push_back(c);
+      }
+  }
+
+  void
+  ContactDetection::add_point_wall_candidates(
+      const std::vector<BoundaryKinematics> &bodies,
+      const unsigned int                     b,
+      const std::vector<RigidWall>          &walls,
+      const std::vector<double>             &wall_reach,
+      const double                           h,
+      const std::set<NodeAntagonist>        &forced,
+      std::vector<ContactCandidate>         &candidates) const
+  {
+    const BoundaryCurve         &curve = *bodies[b].curve;
+    const std::vector<Point<2>> &x     = bodies[b].position;
+    const unsigned int           n_q   = sample_xi.size();
+    const unsigned int           k     = curve.degree();
+    double                       N[16], dN[16];
+    for (unsigned int f = 0; f < curve.n_faces(); ++f)
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          curve.shape(sample_xi[q], N, dN);
+          const auto  &nodes = curve.face(f);
+          Point<2>     p;
+          Tensor<1, 2> v;
+          for (unsigned int a = 0; a <= k; ++a)
+            {
+              p += N[a] * x[nodes[a]];
+              v += N[a] * bodies[b].velocity[nodes[a]];
+            }
+          const unsigned int point = f * n_q + q;
+          for (unsigned int w = 0; w < walls.size(); ++w)
+            {
+              const double g    = walls[w].gap(p);
+              const double rate = walls[w].normal * v - walls[w].velocity;
+              if (g >= wall_reach[w] + 2 * h * std::max(-rate, 0.0) &&
+                  forced.count({b, point, static_cast<int>(w)}) == 0)
+                continue;
+              ContactCandidate c = wall_candidate(
+                  b, point, w, walls[w], g + h * (1 - settings.theta) * rate);
+              c.sample_point = true;
+              c.n_terms      = k + 1;
+              for (unsigned int a = 0; a <= k; ++a)
+                c.terms[a] = {b, nodes[a], N[a], {}};
+              candidates.push_back(c);
+            }
+        }
+  }
+
+  void
+  ContactDetection::add_point_candidates(const PairSearch             &search,
+                                         const unsigned int            i,
+                                         const unsigned int            j,
+                                         const dealii::BoundingBox<2> &box_j) const
+  {
+    const auto &[bodies, h, reach, forced, too_deep, candidates] = search;
+    const double                 alert  = settings.alert_distance;
+    const BoundaryCurve         &slave  = *bodies[i].curve;
+    const BoundaryCurve         &master = *bodies[j].curve;
+    const std::vector<Point<2>> &xs = bodies[i].position, &xm = bodies[j].position;
+    const unsigned int           n_q = sample_xi.size();
+    const unsigned int           ks = slave.degree(), km = master.degree();
+    const double                 trusted =
+        std::max(alert, trusted_depth_fraction * settings.length_scale);
+    auto box = box_j;
+    box.extend(reach);
+    const bool any_forced = !forced.empty();
+    double     N[16], dN[16], M[16], dM[16];
+    for (unsigned int f = 0; f < slave.n_faces(); ++f)
+      {
+        const auto &nodes = slave.face(f);
+        // a face whose nodes are all outside the master's box has no point inside it
+        // (the curve between them bulges by less than the reach)
+        bool near = any_forced;
+        for (const unsigned int a : nodes)
+          near = near || box.point_inside(xs[a]);
+        if (!near)
+          continue;
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const unsigned int point = f * n_q + q;
+            const bool         must =
+                any_forced && forced.count({i, point, -1 - static_cast<int>(j)}) > 0;
+            slave.shape(sample_xi[q], N, dN);
+            Point<2>     p;
+            Tensor<1, 2> v, tangent;
+            for (unsigned int a = 0; a <= ks; ++a)
+              {
+                p += N[a] * xs[nodes[a]];
+                v += N[a] * bodies[i].velocity[nodes[a]];
+                tangent += dN[a] * xs[nodes[a]];
+              }
+            if (!must && !box.point_inside(p))
+              continue;
+            // the closest point of the master curve: on the face of the closest
+            // polygon segment or on one of its two neighbours
+            const auto         projection = BodyContact::project_on_polygon(p, xm);
+            const unsigned int face0      = master.face_of_segment(projection.segment);
+            unsigned int       face       = face0;
+            double             eta = 0, distance = std::numeric_limits<double>::max();
+            for (const unsigned int g : {face0 + master.n_faces() - 1, face0, face0 + 1})
+              {
+                const auto [xi, d2] = master.closest_point(g % master.n_faces(), p, xm);
+                if (d2 < distance)
+                  {
+                    distance = d2;
+                    eta      = xi;
+                    face     = g % master.n_faces();
+                  }
+              }
+            const Point<2>     on_master = master.point(face, eta, xm);
+            const Tensor<1, 2> n         = master.normal(face, eta, xm);
+            const double       gap       = n * (p - on_master);
+            // facing surfaces only: the slave's outward normal against the master's
+            const Tensor<1, 2> n_s({tangent[1], -tangent[0]});
+            if (!must && n_s * n > -MortarRow::facing_cosine * n_s.norm())
+              continue;
+            if (gap <= -trusted)
+              {
+                if (too_deep)
+                  *too_deep = std::max(*too_deep, -gap);
+                continue;
+              }
+            if (!must && gap >= reach)
+              continue;
+            master.shape(eta, M, dM);
+            const auto  &master_nodes = master.face(face);
+            Tensor<1, 2> v_rel        = v;
+            for (unsigned int c = 0; c <= km; ++c)
+              v_rel -= M[c] * bodies[j].velocity[master_nodes[c]];
+            if (!must && gap >= alert + 2 * h * std::max(-(n * v_rel), 0.0))
+              continue;
+            ContactCandidate c;
+            c.contact.body    = i;
+            c.contact.node    = point;
+            c.contact.wall    = -1;
+            c.contact.other   = j;
+            c.contact.segment = face;
+            c.contact.xi      = eta;
+            c.contact.normal  = n;
+            c.mu              = settings.body_contact.friction;
+            c.sample_point    = true;
+            c.n_terms         = 0;
+            for (unsigned int a = 0; a <= ks; ++a)
+              c.terms[c.n_terms++] = {i, nodes[a], N[a], {}};
+            for (unsigned int b = 0; b <= km; ++b)
+              c.terms[c.n_terms++] = {j, master_nodes[b], -M[b], {}};
+            c.gap0 = gap + h * (1 - settings.theta) * (n * v_rel);
+            candidates.push_back(c);
+          }
       }
   }
 } // namespace softgrain

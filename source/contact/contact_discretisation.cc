@@ -10,13 +10,16 @@ namespace softgrain
     prm.declare_entry(
         "Method",
         "node to segment",
-        Patterns::Selection("mortar|node to segment"),
+        Patterns::Selection("mortar|node to segment|points to curve"),
         "mortar: one constraint per slave boundary node, its gap and slip weighted by "
         "its shape function and integrated over its faces of the curved (mapped Q_k) "
         "boundary, against a wall or the curved boundary of the other body (the finer "
         "of a pair is the slave); node to segment: one constraint per boundary node "
         "against a wall or the polygon (or spline, Body contact/Master surface) "
-        "through the other body's boundary nodes.");
+        "through the other body's boundary nodes; points to curve: one constraint per "
+        "sample point of every face of the curved boundary (Points per face) against "
+        "a wall or the closest point of the other body's curved boundary, both ways "
+        "(Gauss-point-to-segment on the curves).");
     prm.declare_entry(
         "Multipliers",
         "standard",
@@ -25,6 +28,12 @@ namespace softgrain
         "(degree k over its faces); linear: the hat over the two polygon segments next "
         "to it (piecewise linear between the faces' support points; the same for k = "
         "1), whose rows reach over one node spacing instead of a face.");
+    prm.declare_entry("Points per face",
+                      "4",
+                      Patterns::Integer(1, 16),
+                      "Points to curve: the sample points of a face, the Gauss-Lobatto "
+                      "points of this many + 1 on the face without its end (each vertex "
+                      "once; for Q2, 4 hold its support points) [-].");
     prm.leave_subsection();
   }
 
@@ -32,8 +41,12 @@ namespace softgrain
   ContactDiscretisation::parse(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Contact discretisation");
-    method = prm.get("Method") == "mortar" ? Method::mortar : Method::node_to_segment;
-    linear_multipliers = prm.get("Multipliers") == "linear";
+    const std::string name = prm.get("Method");
+    method                 = name == "mortar"            ? Method::mortar
+                             : name == "points to curve" ? Method::points_to_curve
+                                                         : Method::node_to_segment;
+    points_per_face        = prm.get_integer("Points per face");
+    linear_multipliers     = prm.get("Multipliers") == "linear";
     prm.leave_subsection();
   }
 } // namespace softgrain

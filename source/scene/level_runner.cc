@@ -21,7 +21,7 @@ namespace softgrain
         f.body  = c.body;
         f.other = c.wall >= 0 ? -1 - c.wall : static_cast<int>(c.other);
         f.force = c.force(0) * c.normal + c.force(1) * t;
-        f.point = integrator.node_position(c.node, c.body);
+        f.point = c.point;
         forces.push_back(f);
       }
     return forces;

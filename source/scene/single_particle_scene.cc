@@ -124,6 +124,10 @@ namespace softgrain
     if (particle.plates && mode != RigidWall::Mode::pressure)
       throw InputError("Single particle/Configuration = plates needs Walls/Mode = "
                        "pressure (the top plate is pushed with P from the programme)");
+    // its tractions and contact edge are measured per boundary node
+    if (common.contact_discretisation.points_to_curve())
+      throw InputError("Contact discretisation/Method = points to curve is for "
+                       "assemblies; the single particle takes node to segment or mortar");
     if (particle.edge_angle > 0 && particle.edge_angle < 2 * M_PI / 180)
       throw InputError("Single particle/Contact edge angle must be 0 (no fitted edge) "
                        "or at least 2 degrees");

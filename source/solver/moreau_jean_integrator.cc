@@ -52,7 +52,7 @@ namespace softgrain
       {
         bodies.push_back(std::make_unique<IntegratedBody>(
             *body, density, discretisation.linear_multipliers));
-        if (discretisation.mortar())
+        if (discretisation.on_curve())
           bodies.back()->boundary_curve(); // throws if the boundary has no faces
       }
   }
@@ -386,6 +386,17 @@ namespace softgrain
         contact.r                        = r.segment<2>(2 * c);
         contact.force                    = contact.r / h;
         warm_start[contact_key(contact)] = contact.r;
+        // the node, or the sample point sum_b N_b(xi) x_b of the slave face
+        if (cc.sample_point)
+          {
+            contact.point = Point<2>();
+            for (unsigned int k = 0; k < cc.n_terms; ++k)
+              if (cc.terms[k].body == contact.body)
+                contact.point += cc.terms[k].coefficient *
+                                 bodies[contact.body]->position(cc.terms[k].node);
+          }
+        else
+          contact.point = bodies[contact.body]->position(contact.node);
         // the gap at the end of the step with the geometry of the detection
         if (contact.wall >= 0)
           {

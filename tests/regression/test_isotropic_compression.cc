@@ -125,6 +125,34 @@ TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
   EXPECT_LT(levels.back().phi, 1.0);
 }
 
+// Contact on the curved boundaries (Contact discretisation/Method = points to curve, 8
+// points per Q2 face, both ways, and end states held within 1e-4 d): the bodies' own
+// curves overlap by at most 1.12e-4 of a disk's area at any level (measured
+// 2026-12-22), where node to segment on the same sample leaves 3.5e-3 at P/E = 1e-4 and
+// 3.6e-2 at 0.5 (the lens between the polygon and the curves, then the zigzag fold of
+// doc/contact.md). So the bodies' own area gives phi < 1.
+TEST(IsotropicCompression, PointsToCurveKeepTheCurvedBoundariesApart)
+{
+  const auto levels =
+      compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3, 0.5",
+               0,
+               std::filesystem::temp_directory_path() / "softgrain_compression",
+               "subsection Contact discretisation\n"
+               " set Method = points to curve\n"
+               " set Points per face = 8\nend\n"
+               "subsection Time integration\n"
+               " set Maximum penetration = 1e-4\nend\n");
+  ASSERT_EQ(levels.size(), 7u);
+  expect_equilibrium_checks(levels, 1e-2);
+  for (std::size_t l = 0; l < levels.size(); ++l)
+    {
+      SCOPED_TRACE("level " + std::to_string(l + 1));
+      EXPECT_LT(levels[l].max_overlap, 1.5e-4);
+      EXPECT_LT(levels[l].phi_fe, 1.0);
+    }
+  EXPECT_GT(levels.back().phi_fe, 0.96);
+}
+
 // Friction mu = 0.2 to P/E = 0.3. With walls of mass 0.01 and the contact error measured
 // against ||q||, which the walls' free flight h P L / m dominates, level 6 (P/E = 0.3)
 // took 1060 steps of a box jittering at the NLGS tolerance (the frictional stalls of

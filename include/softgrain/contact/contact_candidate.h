@@ -33,6 +33,9 @@ namespace softgrain
     /// mortar: the reference length w_a of the node's row, so that force / weight is
     /// the nominal traction [m]; node to segment: 0
     double weight = 0;
+    /// where its force acts at the end of the step (stresses): the node, or for a
+    /// sample point of a face (points to curve) that point [m]
+    Point<2> point;
 
     /// all of it (checkpoints)
     template <class Archive>
@@ -40,7 +43,7 @@ namespace softgrain
     serialize(Archive &ar, const unsigned int)
     {
       ar &body &node &wall &other &segment &xi &normal &r[0] & r[1] & force[0] &
-          force[1] & gap                               &weight;
+          force[1] & gap &weight                       &point;
     }
   };
 
@@ -63,7 +66,8 @@ namespace softgrain
   {
     /// node to segment: the node, then up to four master nodes (the two ends of a
     /// segment, or the four vertices of a Catmull-Rom span); mortar: the 2k + 1 slave
-    /// nodes of a node's faces and the master nodes of the faces they face
+    /// nodes of a node's faces and the master nodes of the faces they face; points to
+    /// curve: the k + 1 nodes of the slave face and of the master face
     static constexpr unsigned int max_terms = 24;
 
     Contact contact;
@@ -72,8 +76,11 @@ namespace softgrain
     /// whether the terms carry their own normals (a mortar row against a curved
     /// master: the master normal under each quadrature point, so that a uniform
     /// multiplier is a uniform pressure on the curve, not on its chords)
-    bool        pointwise_normals = false;
-    unsigned    n_terms           = 0;
+    bool pointwise_normals = false;
+    /// whether contact.node is a sample point of a face (points to curve: the index
+    /// f * points_per_face + q), whose terms are the face's nodes with N_b(xi_q)
+    bool        sample_point = false;
+    unsigned    n_terms      = 0;
     ContactTerm terms[max_terms];
 
     /// The normal and tangential parts of sum_k c_k y_k, for a node quantity

@@ -70,30 +70,47 @@ namespace softgrain
                         double                                 h,
                         const std::set<NodeAntagonist>        &forced,
                         std::vector<ContactCandidate>         &candidates) const;
-    /// the nodes of body @p i against the boundary of body @p j
+    /// What the pair searches of one detection share: the bodies, the step, the
+    /// reach of the broad phase, the forced pairs, and where the results go.
+    struct PairSearch
+    {
+      const std::vector<BoundaryKinematics> &bodies;
+      double                                 h, reach;
+      const std::set<NodeAntagonist>        &forced;
+      double                                *too_deep;
+      std::vector<ContactCandidate>         &candidates;
+    };
+    /// node to segment: the nodes of body @p i against the polygon of body @p j,
+    /// whose box is @p box_j
     void
-    add_body_candidates(const std::vector<BoundaryKinematics> &bodies,
-                        unsigned int                           i,
-                        unsigned int                           j,
-                        double                                 h,
-                        double                                 reach,
-                        const dealii::BoundingBox<2>          &box_j,
-                        const std::set<NodeAntagonist>        &forced,
-                        double                                *too_deep,
-                        std::vector<ContactCandidate>         &candidates) const;
-
+    add_body_candidates(const PairSearch             &search,
+                        unsigned int                  i,
+                        unsigned int                  j,
+                        const dealii::BoundingBox<2> &box_j) const;
     /// mortar: the slave nodes of body @p i against the curve of body @p j
     void
-    add_mortar_candidates(const std::vector<BoundaryKinematics> &bodies,
-                          unsigned int                           i,
-                          unsigned int                           j,
-                          double                                 h,
-                          double                                 reach,
-                          const dealii::BoundingBox<2>          &box_j,
-                          const std::set<NodeAntagonist>        &forced,
-                          double                                *too_deep,
-                          std::vector<ContactCandidate>         &candidates) const;
+    add_mortar_candidates(const PairSearch             &search,
+                          unsigned int                  i,
+                          unsigned int                  j,
+                          const dealii::BoundingBox<2> &box_j) const;
+    /// points to curve: the sample points of body @p b against the walls
+    void
+    add_point_wall_candidates(const std::vector<BoundaryKinematics> &bodies,
+                              unsigned int                           b,
+                              const std::vector<RigidWall>          &walls,
+                              const std::vector<double>             &wall_reach,
+                              double                                 h,
+                              const std::set<NodeAntagonist>        &forced,
+                              std::vector<ContactCandidate>         &candidates) const;
+    /// points to curve: the sample points of body @p i against the curve of body @p j
+    void
+    add_point_candidates(const PairSearch             &search,
+                         unsigned int                  i,
+                         unsigned int                  j,
+                         const dealii::BoundingBox<2> &box_j) const;
 
     Settings settings;
+    /// points to curve: the parameters xi_q of a face's sample points
+    std::vector<double> sample_xi;
   };
 } // namespace softgrain

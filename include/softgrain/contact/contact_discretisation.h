@@ -15,17 +15,35 @@ namespace softgrain
       node_to_segment,
       /// a weighted constraint per slave node, integrated over its faces on the
       /// curved Q_k boundary against the curved master (mortar)
-      mortar
+      mortar,
+      /// a constraint per sample point of each face of the curved Q_k boundary
+      /// against a wall or the curved boundary of the other body, both ways
+      /// (Gauss-point-to-segment on the curves)
+      points_to_curve
     };
     Method method = Method::node_to_segment;
     /// mortar, k >= 2: hats over the segments between a node and its neighbours
     /// instead of the node's shape function (local rows, positive D)
     bool linear_multipliers = false;
+    /// points to curve: the sample points of a face, xi_q = the Gauss-Lobatto points
+    /// of points_per_face + 1 points on [0, 1] without xi = 1 (each vertex once)
+    unsigned int points_per_face = 4;
 
     bool
     mortar() const
     {
       return method == Method::mortar;
+    }
+    bool
+    points_to_curve() const
+    {
+      return method == Method::points_to_curve;
+    }
+    /// whether the contact needs the bodies' curved faces
+    bool
+    on_curve() const
+    {
+      return method != Method::node_to_segment;
     }
 
     static void

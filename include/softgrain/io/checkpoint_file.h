@@ -22,7 +22,7 @@ namespace softgrain
     /// The layout of the state in the payload, in the header: raise it whenever a
     /// serialize() of the state's classes changes, so that an older checkpoint is
     /// refused by name instead of misread.
-    static constexpr unsigned int state_layout = 1;
+    static constexpr unsigned int state_layout = 2;
 
     /// Writes @p payload as the newest generation in @p folder.
     static void
