@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.path import Path
 
-SAMPLES_PER_EDGE = 16
+SAMPLES_PER_EDGE = 64
 
 
 def load_cells(directory, which):

@@ -119,7 +119,9 @@ namespace softgrain
       return area;
     }
 
-    /// The bodies' overlap on their curved boundaries, 16 points per face
+    /// The bodies' overlap on their curved boundaries, 64 points per face: with 16, a
+    /// chord of an 8-face disk sags by 3e-4 R, about the thickness of an overlap of
+    /// 1e-4 of the disk's area, and 9e-5 was measured where 1.3e-4 is
     BodyOverlap
     curved_overlap(const MoreauJeanIntegrator &integrator)
     {
@@ -129,7 +131,7 @@ namespace softgrain
           std::vector<Point<2>> x(integrator.nodes(b).size());
           for (unsigned int a = 0; a < x.size(); ++a)
             x[a] = integrator.node_position(a, b);
-          outlines.push_back(sampled_outline(integrator.boundary_curve(b), x, 16));
+          outlines.push_back(sampled_outline(integrator.boundary_curve(b), x, 64));
         }
       return body_overlap(outlines);
     }

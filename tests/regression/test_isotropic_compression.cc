@@ -127,10 +127,10 @@ TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
 
 // Contact on the curved boundaries (Contact discretisation/Method = points to curve, 8
 // points per Q2 face, both ways, and end states held within 1e-4 d): the bodies' own
-// curves overlap by at most 1.12e-4 of a disk's area at any level (measured
-// 2026-12-22), where node to segment on the same sample leaves 3.5e-3 at P/E = 1e-4 and
-// 3.6e-2 at 0.5 (the lens between the polygon and the curves, then the zigzag fold of
-// doc/contact.md). So the bodies' own area gives phi < 1.
+// curves overlap by 6.6e-5 to 1.3e-4 of a disk's area (measured 2026-12-22), where node
+// to segment on the same sample leaves 3.5e-3 at P/E = 1e-4 and 3.6e-2 at 0.5 (the lens
+// between the polygon and the curves, then the zigzag fold of doc/contact.md). So the
+// bodies' own area gives phi < 1.
 TEST(IsotropicCompression, PointsToCurveKeepTheCurvedBoundariesApart)
 {
   const auto levels =
