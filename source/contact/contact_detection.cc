@@ -196,10 +196,16 @@ namespace softgrain
                                         const unsigned int            j,
                                         const dealii::BoundingBox<2> &box_j) const
   {
-    const auto &[bodies, h, reach, forced, too_deep, candidates] = search;
-    const double                 alert   = settings.alert_distance;
-    const std::vector<Point<2>> &polygon = bodies[j].position;
-    const unsigned int           n_j     = polygon.size();
+    // plain references: a lambda may not capture structured bindings in C++17
+    const auto                  &bodies     = search.bodies;
+    const auto                  &h          = search.h;
+    const auto                  &reach      = search.reach;
+    const auto                  &forced     = search.forced;
+    const auto                  &too_deep   = search.too_deep;
+    auto                        &candidates = search.candidates;
+    const double                 alert      = settings.alert_distance;
+    const std::vector<Point<2>> &polygon    = bodies[j].position;
+    const unsigned int           n_j        = polygon.size();
     // a node deeper than a tenth of the body size is not a contact we can trust (it
     // may be nearer another side of the polygon); not the alert distance, which may
     // be smaller than one step's penetration at high pressure
@@ -491,16 +497,17 @@ namespace softgrain
             const Point<2>     on_master = master.point(face, eta, xm);
             const Tensor<1, 2> n         = master.normal(face, eta, xm);
             const double       gap       = n * (p - on_master);
-            // facing surfaces only: the slave's outward normal against the master's
-            const Tensor<1, 2> n_s({tangent[1], -tangent[0]});
-            if (!must && n_s * n > -MortarRow::facing_cosine * n_s.norm())
-              continue;
+            // too deep to be trusted, whichever way it faces (as for the node rows)
             if (gap <= -trusted)
               {
                 if (too_deep)
                   *too_deep = std::max(*too_deep, -gap);
                 continue;
               }
+            // facing surfaces only: the slave's outward normal against the master's
+            const Tensor<1, 2> n_s({tangent[1], -tangent[0]});
+            if (!must && n_s * n > -MortarRow::facing_cosine * n_s.norm())
+              continue;
             if (!must && gap >= reach)
               continue;
             master.shape(eta, M, dM);

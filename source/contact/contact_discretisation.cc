@@ -19,7 +19,8 @@ namespace softgrain
         "through the other body's boundary nodes; points to curve: one constraint per "
         "sample point of every face of the curved boundary (Points per face) against "
         "a wall or the closest point of the other body's curved boundary, both ways "
-        "(Gauss-point-to-segment on the curves).");
+        "with Body contact/Two passes (Gauss-point-to-segment on the curves; Body "
+        "contact/Master surface does not apply to it, nor to mortar).");
     prm.declare_entry(
         "Multipliers",
         "standard",
