@@ -33,6 +33,13 @@ namespace softgrain
     }
   } // namespace
 
+  double
+  ContactDetection::trusted_depth() const
+  {
+    return std::max(settings.alert_distance,
+                    trusted_depth_fraction * settings.length_scale);
+  }
+
   ContactDetection::ContactDetection(const Settings &settings_)
       : settings(settings_)
   {
@@ -209,9 +216,8 @@ namespace softgrain
     // a node deeper than a tenth of the body size is not a contact we can trust (it
     // may be nearer another side of the polygon); not the alert distance, which may
     // be smaller than one step's penetration at high pressure
-    const double trusted =
-        std::max(alert, trusted_depth_fraction * settings.length_scale);
-    auto box = box_j;
+    const double trusted = trusted_depth();
+    auto         box     = box_j;
     box.extend(reach);
     for (unsigned int a = 0; a < bodies[i].position.size(); ++a)
       {
@@ -300,9 +306,8 @@ namespace softgrain
     const BoundaryCurve         &slave  = *bodies[i].curve;
     const BoundaryCurve         &master = *bodies[j].curve;
     const std::vector<Point<2>> &xs = bodies[i].position, &xm = bodies[j].position;
-    const double                 trusted =
-        std::max(alert, trusted_depth_fraction * settings.length_scale);
-    auto box = box_j;
+    const double                 trusted = trusted_depth();
+    auto                         box     = box_j;
     box.extend(reach);
     // the closest polygon segment of each slave node, computed when first needed: it
     // says which master faces the node's faces may face
@@ -446,9 +451,8 @@ namespace softgrain
     const std::vector<Point<2>> &xs = bodies[i].position, &xm = bodies[j].position;
     const unsigned int           n_q = sample_xi.size();
     const unsigned int           ks = slave.degree(), km = master.degree();
-    const double                 trusted =
-        std::max(alert, trusted_depth_fraction * settings.length_scale);
-    auto box = box_j;
+    const double                 trusted = trusted_depth();
+    auto                         box     = box_j;
     box.extend(reach);
     const bool any_forced = !forced.empty();
     double     N[16], dN[16], M[16], dM[16];

@@ -70,6 +70,12 @@ namespace softgrain
                         double                                 h,
                         const std::set<NodeAntagonist>        &forced,
                         std::vector<ContactCandidate>         &candidates) const;
+    /// the depth below which a row against another body is not trusted (its closest
+    /// point may be on the far side): the alert distance, at least
+    /// trusted_depth_fraction of the body size [m]
+    double
+    trusted_depth() const;
+
     /// What the pair searches of one detection share: the bodies, the step, the
     /// reach of the broad phase, the forced pairs, and where the results go.
     struct PairSearch
