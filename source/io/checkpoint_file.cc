@@ -1,4 +1,5 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/interruption.h>
 #include <softgrain/io/checkpoint_file.h>
 
 #include <boost/crc.hpp>
@@ -209,6 +210,24 @@ namespace softgrain
       if (line.rfind("set Output directory ", 0) != 0)
         key += line + '\n';
     return key;
+  }
+
+  CheckpointSchedule::CheckpointSchedule(const double interval_)
+      : interval(interval_)
+  {
+  }
+
+  bool
+  CheckpointSchedule::due() const
+  {
+    return (interval > 0 && since_last.wall_time() >= interval) ||
+           interruption::requested();
+  }
+
+  void
+  CheckpointSchedule::written()
+  {
+    since_last.restart();
   }
 
   bool

@@ -1,5 +1,7 @@
 #include <softgrain/scene/contact_scene_parameters.h>
 
+#include <sstream>
+
 namespace softgrain
 {
   ContactSceneParameters::ContactSceneParameters(dealii::ParameterHandler &prm)
@@ -15,5 +17,8 @@ namespace softgrain
     walls.parse(prm);
     programme.parse(prm);
     equilibrium.parse(prm);
+    std::ostringstream text;
+    prm.print_parameters(text, dealii::ParameterHandler::OutputStyle::ShortPRM);
+    parameters_text = text.str();
   }
 } // namespace softgrain

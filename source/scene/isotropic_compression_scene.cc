@@ -27,12 +27,6 @@ namespace softgrain
       , common(prm)
       , log(log_)
   {
-    {
-      // the whole parameter set of the run, written beside its results
-      std::ostringstream text;
-      prm.print_parameters(text, dealii::ParameterHandler::OutputStyle::ShortPRM);
-      parameters_used = text.str();
-    }
     body_contact.parse(prm);
     body_contact.enabled = true;
     sample_parameters.parse(prm);
@@ -226,8 +220,8 @@ namespace softgrain
                << seconds_before << " s of the run" << std::endl;
       }
     // checkpoints between steps: every 'Checkpoint interval' and when stopped
-    dealii::Timer since_checkpoint;
-    const auto    checkpoint_now = [&](const unsigned int next_level) {
+    CheckpointSchedule schedule(common.output.checkpoint_interval);
+    const auto         checkpoint_now = [&](const unsigned int next_level) {
       write_checkpoint(next_level,
                        levels,
                        seconds_before + timer.wall_time(),
@@ -235,15 +229,13 @@ namespace softgrain
                        integrator,
                        time_steps,
                        runner);
-      since_checkpoint.restart();
+      schedule.written();
     };
     unsigned int current_level = first_level;
     const auto   between_steps = [&]() {
       if (!write_files || !common.output.checkpoints)
         return;
-      const bool due = common.output.checkpoint_interval > 0 &&
-                       since_checkpoint.wall_time() >= common.output.checkpoint_interval;
-      if (due || interruption::requested())
+      if (schedule.due())
         checkpoint_now(current_level);
     };
     for (std::size_t l = first_level; l < P.size(); ++l)
@@ -312,7 +304,8 @@ namespace softgrain
     std::ostringstream out;
     {
       boost::archive::binary_oarchive ar(out, state_archive_flags);
-      const std::string fingerprint = CheckpointFile::parameters_key(parameters_used);
+      const std::string               fingerprint =
+          CheckpointFile::parameters_key(common.parameters_text);
       ar << fingerprint << next << levels << seconds << files << integrator << time_steps
          << runner;
     }
@@ -414,7 +407,7 @@ namespace softgrain
   IsotropicCompressionScene::run()
   {
     output.create();
-    output.write_atomically("parameters.prm", parameters_used);
+    output.write_atomically("parameters.prm", common.parameters_text);
     {
       CsvTable table({"body", "x", "y", "diameter"});
       for (std::size_t b = 0; b < packing.disks.size(); ++b)
@@ -457,7 +450,7 @@ namespace softgrain
       boost::archive::binary_iarchive ar(in, state_archive_flags);
       std::string                     fingerprint;
       ar                             &fingerprint;
-      if (fingerprint != CheckpointFile::parameters_key(parameters_used))
+      if (fingerprint != CheckpointFile::parameters_key(common.parameters_text))
         throw InputError("the checkpoint in '" + output.path() +
                          "' was written with other parameters than its "
                          "parameters.prm holds now");

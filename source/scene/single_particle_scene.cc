@@ -104,12 +104,6 @@ namespace softgrain
       , common(prm)
       , log(log_)
   {
-    {
-      // the whole parameter set of the run, written beside its results
-      std::ostringstream text;
-      prm.print_parameters(text, dealii::ParameterHandler::OutputStyle::ShortPRM);
-      parameters_used = text.str();
-    }
     particle.parse(prm);
     study.parse(prm);
     threads.parse(prm);
@@ -371,17 +365,15 @@ namespace softgrain
       }
       checkpoints->write(out.str());
     };
-    dealii::Timer since_checkpoint;
-    unsigned int  current_level = first_level;
-    const auto    between_steps = [&]() {
+    CheckpointSchedule schedule(checkpoints ? checkpoints->interval : 0);
+    unsigned int       current_level = first_level;
+    const auto         between_steps = [&]() {
       if (!checkpoints)
         return;
-      const bool due = checkpoints->interval > 0 &&
-                       since_checkpoint.wall_time() >= checkpoints->interval;
-      if (!due && !interruption::requested())
+      if (!schedule.due())
         return;
       save(current_level);
-      since_checkpoint.restart();
+      schedule.written();
     };
     for (std::size_t l = first_level; l < programme.size(); ++l)
       {
@@ -410,7 +402,7 @@ namespace softgrain
         if (checkpoints)
           {
             save(l + 1);
-            since_checkpoint.restart();
+            schedule.written();
           }
         if (log)
           {
@@ -451,7 +443,8 @@ namespace softgrain
     std::ostringstream out;
     {
       boost::archive::binary_oarchive ar(out, state_archive_flags);
-      const std::string fingerprint = CheckpointFile::parameters_key(parameters_used);
+      const std::string               fingerprint =
+          CheckpointFile::parameters_key(common.parameters_text);
       ar << fingerprint << current << done << case_state;
     }
     CheckpointFile::write(output, out.str());
@@ -579,7 +572,7 @@ namespace softgrain
   SingleParticleScene::run()
   {
     output.create();
-    output.write_atomically("parameters.prm", parameters_used);
+    output.write_atomically("parameters.prm", common.parameters_text);
     run_cases(0, {}, "");
   }
 
@@ -603,7 +596,7 @@ namespace softgrain
         boost::archive::binary_iarchive ar(in, state_archive_flags);
         std::string                     fingerprint;
         ar >> fingerprint;
-        if (fingerprint != CheckpointFile::parameters_key(parameters_used))
+        if (fingerprint != CheckpointFile::parameters_key(common.parameters_text))
           throw InputError("the checkpoint in '" + output.path() +
                            "' was written with other parameters than its "
                            "parameters.prm holds now");

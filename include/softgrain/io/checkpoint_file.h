@@ -2,6 +2,8 @@
 
 #include <softgrain/io/output_directory.h>
 
+#include <deal.II/base/timer.h>
+
 #include <string>
 #include <vector>
 
@@ -48,5 +50,24 @@ namespace softgrain
     /// Whether the folder @p path holds a checkpoint file of either generation.
     static bool
     exists_in(const std::string &path);
+  };
+
+  /// When a run writes a checkpoint between two steps: every @p interval seconds of
+  /// wall time (0: never between steps), and as soon as a stop is requested
+  /// (base/interruption).
+  class CheckpointSchedule
+  {
+  public:
+    explicit CheckpointSchedule(double interval);
+    /// whether one is due now
+    bool
+    due() const;
+    /// one was written: the interval starts again
+    void
+    written();
+
+  private:
+    double        interval;
+    dealii::Timer since_last;
   };
 } // namespace softgrain

@@ -14,6 +14,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <string>
+
 namespace softgrain
 {
   /// What both contact scenes (single particle, assembly) read: each subsection by
@@ -31,6 +33,9 @@ namespace softgrain
     WallParameters                    walls;
     PressureProgramme                 programme;
     EquilibriumCriterion              equilibrium;
+    /// the whole parameter set of the run (ShortPRM), written to parameters.prm and
+    /// the key that ties a checkpoint to it
+    std::string parameters_text;
 
     explicit ContactSceneParameters(dealii::ParameterHandler &prm);
   };

@@ -112,7 +112,6 @@ namespace softgrain
                      const LevelRunner              &runner) const;
 
     OutputDirectory output;
-    std::string     parameters_used; ///< written to parameters.prm
     /// resume(): the checkpoint's payload, loaded by compress()
     std::string checkpoint_payload;
     /// the run's wall time, the part before a resume included [s]

@@ -167,7 +167,6 @@ namespace softgrain
                   bool                       final) const;
 
     OutputDirectory output;
-    std::string     parameters_used; ///< written to parameters.prm
     /// resume(): the checkpoint's payload
     std::string            checkpoint_payload;
     ContactSceneParameters common;
