@@ -53,6 +53,17 @@ namespace softgrain
       return solve_directly(members, x);
     }
 
+    void
+    right_hand_side_changed()
+    {
+      if (!has_base)
+        return;
+      Eigen::VectorXd b(base_members.size());
+      for (std::size_t a = 0; a < base_members.size(); ++a)
+        b(a) = -q(base_members[a]);
+      y0 = solve_with_factor(b);
+    }
+
     /// N x (S x and the walls' terms)
     Eigen::VectorXd
     apply_N(const Eigen::VectorXd &x) const
@@ -411,6 +422,12 @@ namespace softgrain
   ActiveSetFactorisation::solve(const std::vector<char> &active, Eigen::VectorXd &x)
   {
     return implementation->solve(active, x);
+  }
+
+  void
+  ActiveSetFactorisation::right_hand_side_changed()
+  {
+    implementation->right_hand_side_changed();
   }
 
   Eigen::VectorXd

@@ -16,6 +16,23 @@ namespace softgrain
   {
     using RowMajorMatrix = ActiveSetFactorisation::RowMajorMatrix;
 
+    /// The proximal shift eps of N + eps D (relative to N's diagonal D). On the 9-disk
+    /// points-to-curve sample 1e-3 took the fewest sets; 1e-2 and 1e-4 took 1.5-2.5x as
+    /// many (their tails: slower Tikhonov steps, or set flips on round-off).
+    constexpr double proximal_shift = 1e-3;
+    /// Conjugate gradient steps on a set that did not change
+    constexpr unsigned int conjugate_gradient_steps = 10;
+    /// Sets without halving the best error after which the method gives up to the
+    /// primal one (a cycle: the set comes back only approximately, the proximal term
+    /// moves the iterates)
+    constexpr unsigned int stall_window = 15;
+    /// The method aims at this fraction of the tolerance (and accepts the tolerance
+    /// where it stalls): an answer just inside the tolerance leaves an approaching
+    /// velocity of that size on the loaded contacts, which on the 9-disk points-to-curve
+    /// sample at P/E = 0.5 kept a body rocking between steps for 4800 steps (kinetic
+    /// energy 4e-7, box size 4e-5 d per step); with 1e-2 the level settled in 177.
+    constexpr double polish = 1e-2;
+
     /// A frictionless problem in its normal unknowns: N = S + sum_w c_w e_w e_w^T, S
     /// the normal-normal entries of W (body blocks, sparse), e_w the indicator of the
     /// contacts on wall w. The wall terms are kept as rank-one factors (Woodbury) rather
@@ -31,12 +48,29 @@ namespace softgrain
           , diagonal(S.diagonal())
           , q(nc)
           , sets(S, problem.rank_one, q)
+          , T(tangential_block(problem))
+          , q_tangential(nc)
       {
+        for (unsigned int i = 0; i < nc; ++i)
+          q_tangential(i) = problem.q(2 * i + 1);
         for (const auto &term : problem.rank_one)
           for (const unsigned int i : term.contacts)
             diagonal(i) += term.coefficient;
         for (unsigned int i = 0; i < nc; ++i)
           q(i) = problem.q(2 * i);
+      }
+
+      /// The proximal problem of @p N: N + shift D (D the diagonal of N), positive
+      /// definite where N is only semidefinite; q is set per step. Its sets and
+      /// velocities only: error_of() needs T, which it does not have.
+      NormalProblem(const NormalProblem &N, const double shift)
+          : problem(N.problem)
+          , nc(N.nc)
+          , S(shifted(N.S, N.diagonal, shift))
+          , diagonal((1 + shift) * N.diagonal)
+          , q(N.q)
+          , sets(S, problem.rank_one, q)
+      {
       }
 
       /// u_n = N x + q
@@ -45,14 +79,21 @@ namespace softgrain
       {
         return sets.apply_N(x) + q;
       }
-      /// the natural-map error of the impulses max(x, 0)
+      /// the natural-map error of the impulses max(x, 0), as natural_map_error()
+      /// computes it, from the normal and tangential rows of W on the normal columns
+      /// (a frictionless contact's error is min(r_n, u_n); the tangential velocities
+      /// count only in the scale)
       double
       error_of(const Eigen::VectorXd &x) const
       {
-        Eigen::VectorXd full_r = Eigen::VectorXd::Zero(2 * nc);
-        for (unsigned int i = 0; i < nc; ++i)
-          full_r(2 * i) = std::max(x(i), 0.0);
-        return natural_map_error(problem, full_r, problem.velocity(full_r));
+        const Eigen::VectorXd r   = x.cwiseMax(0.0);
+        const Eigen::VectorXd un  = sets.apply_N(r) + q;
+        const Eigen::VectorXd ut  = T * r + q_tangential;
+        const double          sum = r.cwiseMin(un).squaredNorm();
+        const double q_norm = problem.q_scale >= 0 ? problem.q_scale : problem.q.norm();
+        const double scale =
+            std::max({r.norm(), std::sqrt(un.squaredNorm() + ut.squaredNorm()), q_norm});
+        return std::sqrt(sum) / (scale > 0 ? scale : 1.0);
       }
 
       const FrictionContactProblem &problem;
@@ -61,11 +102,38 @@ namespace softgrain
       Eigen::VectorXd               diagonal, q;
       /// r_A solving N_AA r_A = -q_A on the contacts of a set (others zero)
       ActiveSetFactorisation sets;
+      /// W's tangential rows on its normal columns, and q's tangential entries (for
+      /// the error; empty in a proximal problem)
+      const RowMajorMatrix T;
+      Eigen::VectorXd      q_tangential;
 
     private:
-      /// S, built in place from W's sorted rows (without triplets to sort)
+      static RowMajorMatrix
+      shifted(const RowMajorMatrix  &S,
+              const Eigen::VectorXd &diagonal,
+              const double           shift)
+      {
+        RowMajorMatrix M = S;
+        for (Eigen::Index i = 0; i < M.rows(); ++i)
+          M.coeffRef(i, i) += shift * diagonal(i);
+        M.makeCompressed();
+        return M;
+      }
+
       static RowMajorMatrix
       normal_block(const FrictionContactProblem &problem)
+      {
+        return block(problem, 0);
+      }
+      static RowMajorMatrix
+      tangential_block(const FrictionContactProblem &problem)
+      {
+        return block(problem, 1);
+      }
+      /// W's rows 2i + @p row_offset on its normal columns, built in place from W's
+      /// sorted rows (without triplets to sort)
+      static RowMajorMatrix
+      block(const FrictionContactProblem &problem, const unsigned int row_offset)
       {
         const unsigned int  nc = problem.n_contacts;
         std::vector<int>    S_outer(nc + 1, 0), S_inner;
@@ -74,7 +142,8 @@ namespace softgrain
         S_values.reserve(problem.W.nonZeros() / 3);
         for (unsigned int i = 0; i < nc; ++i)
           {
-            for (RowMajorMatrix::InnerIterator it(problem.W, 2 * i); it; ++it)
+            for (RowMajorMatrix::InnerIterator it(problem.W, 2 * i + row_offset); it;
+                 ++it)
               if (it.col() % 2 == 0)
                 {
                   S_inner.push_back(it.col() / 2);
@@ -239,6 +308,141 @@ namespace softgrain
         }
       return false;
     }
+
+    /// 1'. the primal-dual active set method with a proximal term, for redundant
+    /// rows: each set A (the contacts with r_n - u_n / N_ii > 0, u_n from N) is solved
+    /// with N_AA + eps D_AA and the right-hand side -q_A + eps D_AA r_A of the last
+    /// iterate. Where N_AA is singular (redundant rows: many impulses give the same
+    /// velocities) this gives the solution nearest the last iterate instead of a wild
+    /// null-space component that throws contacts out of the set; on a set that stays,
+    /// the steps are iterated Tikhonov, and conjugate gradients on N_AA r_A = -q_A
+    /// preconditioned by N_AA + eps D_AA take them on. One factorisation of N + eps D
+    /// serves every set (ActiveSetFactorisation's updates). On a set that settles the
+    /// answer is the plain method's (the proximal term vanishes at a fixed point).
+    /// Ends at polish x the tolerance, after @p max_iterations sets, when the best
+    /// error has not halved in stall_window sets, or when a set comes back without a
+    /// better iterate since (a cycle); @p rn is then the best iterate. True if it met
+    /// the tolerance.
+    bool
+    proximal_primal_dual(NormalProblem           &N,
+                         Eigen::VectorXd         &rn,
+                         const double             tolerance,
+                         const unsigned int       max_iterations,
+                         ActiveSetSolver::Result &result)
+    {
+      const unsigned int nc = N.nc;
+      NormalProblem      M(N, proximal_shift);
+      Eigen::VectorXd    un = N.velocity(rn);
+      std::vector<char>  active(nc);
+      const auto         choose_set = [&](const Eigen::VectorXd &x) {
+        bool changed = false;
+        for (unsigned int i = 0; i < nc; ++i)
+          {
+            const char a = N.diagonal(i) > 0 && x(i) - un(i) / N.diagonal(i) > 0;
+            changed |= a != active[i];
+            active[i] = a;
+          }
+        return changed;
+      };
+      choose_set(rn);
+      // M_AA z_A = b_A (M.q is the right-hand side's store)
+      const auto solve_shifted = [&](const Eigen::VectorXd &b, Eigen::VectorXd &z) {
+        M.q = -b;
+        M.sets.right_hand_side_changed();
+        return M.sets.solve(active, z);
+      };
+      // the next iterate: the set's answer of the shifted problem from x
+      const auto set_answer = [&](Eigen::VectorXd &x) {
+        return solve_shifted(proximal_shift * N.diagonal.cwiseProduct(x) - N.q, x);
+      };
+      const auto on_set = [&](Eigen::VectorXd v) {
+        for (unsigned int i = 0; i < nc; ++i)
+          if (!active[i])
+            v(i) = 0;
+        return v;
+      };
+      Eigen::VectorXd best = rn.cwiseMax(0.0), x = rn;
+      double          best_error = N.error_of(best), halved_error = best_error;
+      unsigned int    halved_at = 0;
+      const auto keep_best = [&](const Eigen::VectorXd &iterate, const double error) {
+        if (error >= best_error)
+          return;
+        best_error = error;
+        best       = iterate.cwiseMax(0.0);
+      };
+      const double target   = polish * tolerance;
+      bool         same_set = false;
+      // the sets so far, with the best error when each was last chosen
+      std::vector<std::pair<std::vector<char>, double>> tried{{active, best_error}};
+      for (unsigned int k = 1; k <= max_iterations; ++k)
+        {
+          ++result.iterations;
+          if (!set_answer(x))
+            break;
+          un                 = N.velocity(x);
+          const double error = N.error_of(x);
+          keep_best(x, error);
+          if (best_error <= target)
+            break;
+          if (best_error < 0.5 * halved_error)
+            {
+              halved_error = best_error;
+              halved_at    = k;
+            }
+          if (k - halved_at >= stall_window)
+            break;
+          if (same_set)
+            {
+              // preconditioned conjugate gradients on N_AA r_A = -q_A from x, until
+              // the tolerance or an impulse turns negative (then the set changes)
+              Eigen::VectorXd residual = on_set(-un), z, p, Np;
+              if (solve_shifted(residual, z))
+                {
+                  p                   = z;
+                  double rz           = residual.dot(z);
+                  bool   precondition = true;
+                  for (unsigned int j = 0; j < conjugate_gradient_steps && precondition;
+                       ++j)
+                    {
+                      ++result.conjugate_gradient_steps;
+                      Np               = on_set(N.sets.apply_N(p));
+                      const double pNp = p.dot(Np);
+                      if (!(pNp > 0))
+                        break;
+                      x += (rz / pNp) * p;
+                      residual -= (rz / pNp) * Np;
+                      keep_best(x, N.error_of(x));
+                      if (best_error <= target || x.minCoeff() < 0)
+                        break;
+                      precondition      = solve_shifted(residual, z);
+                      const double rz_1 = residual.dot(z);
+                      p                 = z + (rz_1 / rz) * p;
+                      rz                = rz_1;
+                    }
+                  if (best_error <= target)
+                    break;
+                  un = N.velocity(x);
+                }
+            }
+          same_set = !choose_set(x);
+          // a set that comes back without a better iterate since: a cycle
+          const auto seen_before =
+              std::find_if(tried.begin(), tried.end(), [&](const auto &entry) {
+                return entry.first == active;
+              });
+          if (seen_before != tried.end())
+            {
+              if (seen_before->second <= best_error)
+                break;
+              seen_before->second = best_error;
+            }
+          else
+            tried.emplace_back(active, best_error);
+        }
+      result.factorisations += M.sets.factorisations();
+      rn = best;
+      return best_error <= tolerance;
+    }
   } // namespace
 
   ActiveSetSolver::Result
@@ -246,7 +450,8 @@ namespace softgrain
                          Eigen::VectorXd              &r,
                          Eigen::VectorXd              &u,
                          const double                  tolerance,
-                         const unsigned int            max_iterations)
+                         const unsigned int            max_iterations,
+                         const bool                    proximal)
   {
     use_single_threaded_blas(); // CHOLMOD's supernodes call BLAS
     Result             result;
@@ -263,30 +468,46 @@ namespace softgrain
     Eigen::VectorXd rn(nc);
     for (unsigned int i = 0; i < nc; ++i)
       rn(i) = std::max(r(2 * i), 0.0);
-    PrimalDualOutcome outcome = primal_dual(N, rn, tolerance, max_iterations, result);
-    // where it did not settle (or settled above the tolerance): the primal method from
-    // the best iterate
-    if (outcome.error < 0)
-      outcome.error = N.error_of(rn);
-    if (outcome.settled && outcome.error <= tolerance)
-      result.converged = true;
+    if (proximal)
+      {
+        // 1'., and where it did not meet the tolerance 2. from its best iterate
+        result.converged = max_iterations > 0 &&
+                           proximal_primal_dual(N, rn, tolerance, max_iterations, result);
+        if (!result.converged)
+          {
+            const Eigen::VectorXd start = rn;
+            result.converged = primal(N, rn, tolerance, max_iterations, result);
+            if (!result.converged && N.error_of(start) < N.error_of(rn))
+              rn = start;
+          }
+      }
     else
       {
-        if (outcome.settled || outcome.error < outcome.best_error)
-          outcome.best = rn.cwiseMax(0.0);
-        rn               = outcome.best;
-        result.converged = primal(N, rn, tolerance, max_iterations, result);
+        PrimalDualOutcome outcome = primal_dual(N, rn, tolerance, max_iterations, result);
+        // where it did not settle (or settled above the tolerance): the primal method
+        // from the best iterate
+        if (outcome.error < 0)
+          outcome.error = N.error_of(rn);
+        if (outcome.settled && outcome.error <= tolerance)
+          result.converged = true;
+        else
+          {
+            if (outcome.settled || outcome.error < outcome.best_error)
+              outcome.best = rn.cwiseMax(0.0);
+            rn               = outcome.best;
+            result.converged = primal(N, rn, tolerance, max_iterations, result);
+          }
+        if (!result.converged)
+          if (N.error_of(outcome.best) < N.error_of(rn))
+            rn = outcome.best;
       }
-    if (!result.converged)
-      if (N.error_of(outcome.best) < N.error_of(rn))
-        rn = outcome.best;
     r.setZero(2 * nc);
     for (unsigned int i = 0; i < nc; ++i)
       r(2 * i) = std::max(rn(i), 0.0);
     u            = problem.velocity(r);
     result.error = natural_map_error(problem, r, u);
     result.converged &= result.error <= tolerance;
-    result.factorisations = N.sets.factorisations();
+    result.factorisations += N.sets.factorisations();
     return result;
   }
 } // namespace softgrain

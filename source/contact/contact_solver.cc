@@ -41,6 +41,15 @@ namespace softgrain
         "and where those fail). A "
         "body pressed by pressure-controlled walls makes W nearly rank-one "
         "per wall, where Gauss-Seidel converges very slowly.");
+    prm.declare_entry(
+        "Active set",
+        "plain",
+        dealii::Patterns::Selection("plain|proximal"),
+        "Active set method for frictionless problems: plain (each set solved with "
+        "N_AA), proximal (each set solved with N_AA + 1e-3 D_AA and the last "
+        "iterate's impulses, D the diagonal of N: for rows that are redundant, as "
+        "'Contact discretisation/Method = points to curve' makes them, where N is "
+        "only semidefinite and the plain method wanders; 2-3x faster there).");
     prm.declare_entry("Lemke maximum contacts",
                       "300",
                       Integer(1, 100000),
@@ -63,16 +72,18 @@ namespace softgrain
   ContactSolver::Parameters::parse(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Contact solver");
-    tolerance                = prm.get_double("Tolerance");
-    nlgs.max_iterations      = prm.get_integer("Max iterations");
-    nlgs.relaxation          = prm.get_double("Relaxation");
-    nlgs.check_interval      = prm.get_integer("Error check interval");
-    const std::string chosen = prm.get("Method");
-    method                   = chosen == "nlgs"    ? Method::nlgs
-                               : chosen == "lemke" ? Method::lemke
-                                                   : Method::automatic;
-    lemke_max_contacts       = prm.get_integer("Lemke maximum contacts");
-    regularisation           = prm.get_double("Regularisation");
+    tolerance                 = prm.get_double("Tolerance");
+    nlgs.max_iterations       = prm.get_integer("Max iterations");
+    nlgs.relaxation           = prm.get_double("Relaxation");
+    nlgs.check_interval       = prm.get_integer("Error check interval");
+    const std::string chosen  = prm.get("Method");
+    method                    = chosen == "nlgs"    ? Method::nlgs
+                                : chosen == "lemke" ? Method::lemke
+                                                    : Method::automatic;
+    const std::string variant = prm.get("Active set");
+    active_set         = variant == "proximal" ? ActiveSet::proximal : ActiveSet::plain;
+    lemke_max_contacts = prm.get_integer("Lemke maximum contacts");
+    regularisation     = prm.get_double("Regularisation");
     prm.leave_subsection();
   }
 
@@ -110,8 +121,10 @@ namespace softgrain
     if (settings.method == Method::automatic && frictionless)
       {
         Eigen::VectorXd r_set = r, u_set;
-        const auto      set_result =
-            ActiveSetSolver::solve(p, r_set, u_set, settings.tolerance);
+        // (the proximal method takes more sets, each an update of one factorisation)
+        const bool proximal   = settings.active_set == ActiveSet::proximal;
+        const auto set_result = ActiveSetSolver::solve(
+            p, r_set, u_set, settings.tolerance, proximal ? 60 : 30, proximal);
         result.active_set_iterations += set_result.iterations;
         result.primal_iterations += set_result.primal_iterations;
         result.active_set_factorisations += set_result.factorisations;

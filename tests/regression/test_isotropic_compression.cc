@@ -125,6 +125,42 @@ TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
   EXPECT_LT(levels.back().phi, 1.0);
 }
 
+namespace
+{
+  /// The 9-disk sample to P/E = 0.5 with points to curve (8 points per Q2 face, end
+  /// states held within 1e-4 d) and @p solver's lines in subsection Contact solver
+  /// (nothing written):
+  /// the equilibrium checks, phi_fe < 1, and the curves' overlap below
+  /// @p overlap_below_last at every level but the last and @p overlap_last there.
+  void
+  expect_points_to_curve_levels(const std::string &solver,
+                                const double       overlap_below_last,
+                                const double       overlap_last)
+  {
+    const auto levels =
+        compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3, 0.5",
+                 0,
+                 std::filesystem::temp_directory_path() / "softgrain_compression",
+                 "subsection Contact discretisation\n"
+                 " set Method = points to curve\n"
+                 " set Points per face = 8\nend\n"
+                 "subsection Time integration\n"
+                 " set Maximum penetration = 1e-4\nend\n"
+                 "subsection Contact solver\n" +
+                     solver + "end\n");
+    ASSERT_EQ(levels.size(), 7u);
+    expect_equilibrium_checks(levels, 1e-2);
+    for (std::size_t l = 0; l < levels.size(); ++l)
+      {
+        SCOPED_TRACE("level " + std::to_string(l + 1));
+        EXPECT_LT(levels[l].max_overlap,
+                  l + 1 < levels.size() ? overlap_below_last : overlap_last);
+        EXPECT_LT(levels[l].phi_fe, 1.0);
+      }
+    EXPECT_GT(levels.back().phi_fe, 0.96);
+  }
+} // namespace
+
 // Contact on the curved boundaries (Contact discretisation/Method = points to curve, 8
 // points per Q2 face, both ways, and end states held within 1e-4 d): the bodies' own
 // curves overlap by 6.6e-5 to 1.3e-4 of a disk's area (measured 2026-12-22), where node
@@ -133,24 +169,19 @@ TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
 // bodies' own area gives phi < 1.
 TEST(IsotropicCompression, PointsToCurveKeepTheCurvedBoundariesApart)
 {
-  const auto levels =
-      compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3, 0.5",
-               0,
-               std::filesystem::temp_directory_path() / "softgrain_compression",
-               "subsection Contact discretisation\n"
-               " set Method = points to curve\n"
-               " set Points per face = 8\nend\n"
-               "subsection Time integration\n"
-               " set Maximum penetration = 1e-4\nend\n");
-  ASSERT_EQ(levels.size(), 7u);
-  expect_equilibrium_checks(levels, 1e-2);
-  for (std::size_t l = 0; l < levels.size(); ++l)
-    {
-      SCOPED_TRACE("level " + std::to_string(l + 1));
-      EXPECT_LT(levels[l].max_overlap, 1.5e-4);
-      EXPECT_LT(levels[l].phi_fe, 1.0);
-    }
-  EXPECT_GT(levels.back().phi_fe, 0.96);
+  expect_points_to_curve_levels("", 1.5e-4, 1.5e-4);
+}
+
+// The same with the proximal active set method (Contact solver/Active set = proximal),
+// which solves the redundant point rows' contact problems 2-3x faster (doc/contact.md):
+// the same checks, and the overlap below 1.5e-4 up to P/E = 0.3. At 0.5 this run ends in
+// another configuration, with a lens of 3.6e-4 of a disk's area between two bodies
+// (between the sample points of two faces; measured 2026-12-23). The plain method ends
+// there too with Contact solver/Tolerance = 1e-6 or 1e-7 (3.6e-4 both): the 1.3e-4 of the
+// test above at 0.5 is that one trajectory's.
+TEST(IsotropicCompression, PointsToCurveWithTheProximalActiveSet)
+{
+  expect_points_to_curve_levels(" set Active set = proximal\n", 1.5e-4, 4e-4);
 }
 
 // Friction mu = 0.2 to P/E = 0.3. With walls of mass 0.01 and the contact error measured

@@ -3,6 +3,7 @@
 // checked against an independent solve (enumeration of all status combinations, or the
 // trivial solution).
 #include <softgrain/base/exceptions.h>
+#include <softgrain/contact/active_set_factorisation.h>
 #include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/friction_contact_problem.h>
 #include <softgrain/contact/lemke_solver.h>
@@ -486,6 +487,121 @@ TEST(ActiveSet, CycleIsLeftWhenASetComesBack)
   EXPECT_LE(result.iterations - result.primal_iterations, 8u);
 }
 
+// Redundant rows, as points to curve makes them: 90 contact rows on 30 degrees of
+// freedom (each row a positive combination of three neighbouring ones, as a sample point
+// interpolates its face's nodes), so N = H C H^T is only semidefinite, of rank 30, with
+// a wall's rank-one term over a third of the rows. The impulses are not unique; the
+// velocities are. From a cold start and from a warm start near the answer, the proximal
+// sets reach the tolerance without the primal method, and the velocities are the known
+// ones. The plain method (N_AA r_A = -q_A per set, then the primal one) ends far from
+// the tolerance on the same problem.
+TEST(ActiveSet, RedundantRowsAreSolvedByTheProximalSets)
+{
+  std::mt19937                           generator(5);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const unsigned int                     n_dofs = 30, nc = 90;
+  Eigen::MatrixXd                        H = Eigen::MatrixXd::Zero(nc, n_dofs);
+  for (unsigned int i = 0; i < nc; ++i)
+    {
+      const double       xi   = (i % 3 + 0.5) / 3; // a point between the nodes
+      const unsigned int node = (i / 3) % (n_dofs - 2);
+      H(i, node)              = (1 - xi) * (1 - 2 * xi);
+      H(i, node + 1)          = 4 * xi * (1 - xi);
+      H(i, node + 2)          = xi * (2 * xi - 1);
+    }
+  const Eigen::MatrixXd C = random_banded_spd(generator, n_dofs, 4, 1.0);
+  const Eigen::MatrixXd N = H * C * H.transpose();
+  Eigen::MatrixXd       W = Eigen::MatrixXd::Identity(2 * nc, 2 * nc);
+  for (unsigned int i = 0; i < nc; ++i)
+    for (unsigned int j = 0; j < nc; ++j)
+      W(2 * i, 2 * j) = N(i, j);
+  FrictionContactProblem problem;
+  problem.n_contacts = nc;
+  problem.W          = W.sparseView();
+  problem.mu         = Eigen::VectorXd::Zero(nc);
+  problem.rank_one   = {{5.0, {}}};
+  for (unsigned int i = 0; i < nc; i += 3)
+    problem.rank_one[0].contacts.push_back(i);
+  // a known solution: impulses on the first two thirds, the rest opening
+  Eigen::VectorXd r_known = Eigen::VectorXd::Zero(2 * nc), u_known = r_known;
+  for (unsigned int i = 0; i < nc; ++i)
+    (i < 60 ? r_known : u_known)(2 * i) = 0.1 + uniform(generator);
+  problem.q = Eigen::VectorXd::Zero(2 * nc);
+  problem.q = u_known - problem.velocity(r_known);
+  // N with the wall's term is of rank n_dofs + 1 at most
+  const Eigen::MatrixXd full = problem.dense_delassus();
+  Eigen::MatrixXd       normal(nc, nc);
+  for (unsigned int i = 0; i < nc; ++i)
+    for (unsigned int j = 0; j < nc; ++j)
+      normal(i, j) = full(2 * i, 2 * j);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> spectrum(normal);
+  ASSERT_LT(spectrum.eigenvalues()(nc - n_dofs - 2),
+            1e-12 * spectrum.eigenvalues().maxCoeff());
+
+  for (const bool warm : {false, true})
+    {
+      Eigen::VectorXd r, u;
+      if (warm)
+        {
+          r = r_known;
+          for (unsigned int i = 0; i < nc; ++i)
+            r(2 * i) *= 1 + 0.2 * (uniform(generator) - 0.5);
+        }
+      Eigen::VectorXd r_plain = r, u_plain;
+      const auto      result  = ActiveSetSolver::solve(problem, r, u, 1e-10, 60, true);
+      ASSERT_TRUE(result.converged) << warm;
+      EXPECT_EQ(result.primal_iterations, 0u) << warm;
+      EXPECT_LT((u - u_known).norm(), 1e-8 * u_known.norm()) << warm;
+      // conjugate gradients on a set that stayed, and sets solved by updates
+      EXPECT_GT(result.conjugate_gradient_steps, 0u) << warm;
+      EXPECT_LT(result.factorisations, result.iterations) << warm;
+      // the plain method (1., then the primal one) ends far from the tolerance
+      const auto plain = ActiveSetSolver::solve(problem, r_plain, u_plain, 1e-10);
+      EXPECT_FALSE(plain.converged) << warm;
+      EXPECT_GT(plain.error, 1e-4) << warm;
+      std::cout << (warm ? "warm" : "cold") << ": " << result.iterations << " sets, "
+                << result.conjugate_gradient_steps << " conjugate gradient steps, "
+                << result.factorisations << " factorisations, error " << result.error
+                << std::endl;
+    }
+}
+
+// A new right-hand side for the same matrix: after right_hand_side_changed() the sets
+// are solved from the kept factorisation (no new one) with the new q, as a fresh
+// factorisation solves them.
+TEST(ActiveSetFactorisation, NewRightHandSideKeepsTheFactorisation)
+{
+  std::mt19937                           generator(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const unsigned int                     nc = 60;
+  const Eigen::MatrixXd                  N  = random_banded_spd(generator, nc, 5, 1.0);
+  const ActiveSetFactorisation::RowMajorMatrix           S = N.sparseView();
+  const std::vector<FrictionContactProblem::RankOneTerm> walls{{2.0, {1, 4, 9, 30}}};
+  Eigen::VectorXd                                        q(nc);
+  for (unsigned int i = 0; i < nc; ++i)
+    q(i) = uniform(generator);
+  std::vector<char> base(nc, 1), changed(nc, 1);
+  for (unsigned int i = 0; i < nc; i += 7)
+    changed[i] = 0;
+  ActiveSetFactorisation sets(S, walls, q);
+  Eigen::VectorXd        x;
+  ASSERT_TRUE(sets.solve(base, x));
+  ASSERT_TRUE(sets.solve(changed, x));
+  ASSERT_EQ(sets.factorisations(), 1u);
+  for (unsigned int i = 0; i < nc; ++i)
+    q(i) = uniform(generator);
+  sets.right_hand_side_changed();
+  Eigen::VectorXd x_base, x_changed, y_base, y_changed;
+  ASSERT_TRUE(sets.solve(base, x_base));
+  ASSERT_TRUE(sets.solve(changed, x_changed));
+  EXPECT_EQ(sets.factorisations(), 1u);
+  ActiveSetFactorisation fresh_base(S, walls, q), fresh_changed(S, walls, q);
+  ASSERT_TRUE(fresh_base.solve(base, y_base));
+  ASSERT_TRUE(fresh_changed.solve(changed, y_changed));
+  EXPECT_LT((x_base - y_base).norm(), 1e-12 * y_base.norm());
+  EXPECT_LT((x_changed - y_changed).norm(), 1e-12 * y_changed.norm());
+}
+
 // Sets that differ from the first by a few contacts are solved by updates of one
 // factorisation (a capacitance system on the changes, the walls' terms included), on a
 // problem of each factorisation's size (simplicial LDL^T below 1500 contacts, CHOLMOD's
@@ -604,6 +720,13 @@ TEST(ActiveSet, FrictionlessProblemsSolvedExactlyAsByLemke)
       // (each of its sets differs from the last in a few contacts: updates)
       EXPECT_LT(primal.factorisations, primal.iterations);
       EXPECT_LT((r_primal - r_lemke).norm(), 1e-9 * (1 + r_lemke.norm()));
+      // the proximal method on a definite N: the same answer
+      Eigen::VectorXd r_proximal, u_proximal;
+      const auto      proximal =
+          ActiveSetSolver::solve(problem, r_proximal, u_proximal, 1e-12, 60, true);
+      ASSERT_TRUE(proximal.converged) << "trial " << trial;
+      EXPECT_EQ(proximal.primal_iterations, 0u) << "trial " << trial;
+      EXPECT_LT((r_proximal - r_lemke).norm(), 1e-9 * (1 + r_lemke.norm()));
     }
   EXPECT_LE(most_iterations, 15u);
   // friction: not its problem

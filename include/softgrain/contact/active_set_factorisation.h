@@ -42,6 +42,11 @@ namespace softgrain
     bool
     solve(const std::vector<char> &active, Eigen::VectorXd &x);
 
+    /// To be called after the entries of q changed (S and the walls did not): the
+    /// factor and the columns met so far stay, only S_BB^-1 q_B is solved again.
+    void
+    right_hand_side_changed();
+
     /// N x (S x and the walls' terms)
     Eigen::VectorXd
     apply_N(const Eigen::VectorXd &x) const;

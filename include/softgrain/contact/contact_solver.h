@@ -26,10 +26,19 @@ namespace softgrain
       lemke
     };
 
+    /// The active set method for frictionless problems: plain (N_AA r_A = -q_A per
+    /// set), proximal (N_AA + eps D_AA, for redundant rows: points to curve)
+    enum class ActiveSet
+    {
+      plain,
+      proximal
+    };
+
     /// subsection "Contact solver"
     struct Parameters
     {
       Method                 method             = Method::automatic;
+      ActiveSet              active_set         = ActiveSet::plain;
       double                 tolerance          = 1e-8;
       unsigned int           lemke_max_contacts = 300;
       double                 regularisation     = 1e-10;
