@@ -45,23 +45,24 @@ namespace softgrain
           members.push_back(i);
       if (members.empty())
         return true;
-      if (has_base && changes_from_base(active) <= change_limit() &&
-          solve_on_base(active, x, true))
-        return true;
+      if (has_base && changes_from_base(active) <= change_limit())
+        {
+          if (right_hand_side_stale)
+            solve_base_right_hand_side();
+          if (solve_on_base(active, x, true))
+            return true;
+        }
       if (factorise(members) && solve_on_base(active, x, false))
         return true;
       return solve_directly(members, x);
     }
 
+    /// y0 is solved again when the base is next used (not where a new factorisation
+    /// comes first, which solves it anyway)
     void
     right_hand_side_changed()
     {
-      if (!has_base)
-        return;
-      Eigen::VectorXd b(base_members.size());
-      for (std::size_t a = 0; a < base_members.size(); ++a)
-        b(a) = -q(base_members[a]);
-      y0 = solve_with_factor(b);
+      right_hand_side_stale = true;
     }
 
     /// N x (S x and the walls' terms)
@@ -94,8 +95,9 @@ namespace softgrain
     std::vector<int> base_index;
     std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>> llt;
     std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>       ldlt;
-    Eigen::VectorXd y0;      // S_BB^-1 (-q_B)
-    Eigen::MatrixXd Z_walls; // S_BB^-1 U_B
+    Eigen::VectorXd y0;                            // S_BB^-1 (-q_B)
+    bool            right_hand_side_stale = false; // q changed since y0
+    Eigen::MatrixXd Z_walls;                       // S_BB^-1 U_B
     // S_BB^-1 v_j for the contacts j met since the base (v_j: column j of S on B for
     // a contact outside B, the unit vector of j for one in B)
     std::vector<int> column_of;
@@ -220,10 +222,7 @@ namespace softgrain
               return false;
             }
         }
-      Eigen::VectorXd b(m);
-      for (long a = 0; a < m; ++a)
-        b(a) = -q(members[a]);
-      y0                = solve_with_factor(b);
+      solve_base_right_hand_side();
       Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
       for (std::size_t w = 0; w < walls.size(); ++w)
         for (const unsigned int i : walls[w]->contacts)
@@ -233,6 +232,17 @@ namespace softgrain
       Z        = Eigen::MatrixXd(m, std::min<long>(2 * change_limit(), nc));
       has_base = true;
       return true;
+    }
+
+    // y0 = S_BB^-1 (-q_B) from the current q
+    void
+    solve_base_right_hand_side()
+    {
+      Eigen::VectorXd b(base_members.size());
+      for (std::size_t a = 0; a < base_members.size(); ++a)
+        b(a) = -q(base_members[a]);
+      y0                    = solve_with_factor(b);
+      right_hand_side_stale = false;
     }
 
     // x on the set of the last changes_from_base() (or the base itself); false

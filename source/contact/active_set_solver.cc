@@ -73,6 +73,17 @@ namespace softgrain
       {
       }
 
+      /// the contacts that carry an impulse after @p x, by the primal-dual rule
+      /// x_i - u_n,i / N_ii > 0 (@p un = N x + q; none where N_ii = 0)
+      std::vector<char>
+      loaded_set(const Eigen::VectorXd &x, const Eigen::VectorXd &un) const
+      {
+        std::vector<char> set(nc);
+        for (unsigned int i = 0; i < nc; ++i)
+          set[i] = diagonal(i) > 0 && x(i) - un(i) / diagonal(i) > 0;
+        return set;
+      }
+
       /// u_n = N x + q
       Eigen::VectorXd
       velocity(const Eigen::VectorXd &x) const
@@ -177,11 +188,8 @@ namespace softgrain
                 const unsigned int       max_iterations,
                 ActiveSetSolver::Result &result)
     {
-      const unsigned int nc = N.nc;
-      Eigen::VectorXd    un = N.velocity(rn);
-      std::vector<char>  active(nc), previous;
-      for (unsigned int i = 0; i < nc; ++i)
-        active[i] = N.diagonal(i) > 0 && rn(i) - un(i) / N.diagonal(i) > 0;
+      Eigen::VectorXd   un     = N.velocity(rn);
+      std::vector<char> active = N.loaded_set(rn, un), previous;
       PrimalDualOutcome outcome;
       outcome.best       = rn.cwiseMax(0.0);
       outcome.best_error = N.error_of(outcome.best);
@@ -209,8 +217,7 @@ namespace softgrain
               break;
             }
           previous = active;
-          for (unsigned int i = 0; i < nc; ++i)
-            active[i] = rn(i) - un(i) / N.diagonal(i) > 0;
+          active   = N.loaded_set(rn, un);
           if (active == previous)
             {
               outcome.settled = true;
@@ -332,19 +339,8 @@ namespace softgrain
     {
       const unsigned int nc = N.nc;
       NormalProblem      M(N, proximal_shift);
-      Eigen::VectorXd    un = N.velocity(rn);
-      std::vector<char>  active(nc);
-      const auto         choose_set = [&](const Eigen::VectorXd &x) {
-        bool changed = false;
-        for (unsigned int i = 0; i < nc; ++i)
-          {
-            const char a = N.diagonal(i) > 0 && x(i) - un(i) / N.diagonal(i) > 0;
-            changed |= a != active[i];
-            active[i] = a;
-          }
-        return changed;
-      };
-      choose_set(rn);
+      Eigen::VectorXd    un     = N.velocity(rn);
+      std::vector<char>  active = N.loaded_set(rn, un);
       // M_AA z_A = b_A (M.q is the right-hand side's store)
       const auto solve_shifted = [&](const Eigen::VectorXd &b, Eigen::VectorXd &z) {
         M.q = -b;
@@ -424,7 +420,9 @@ namespace softgrain
                   un = N.velocity(x);
                 }
             }
-          same_set = !choose_set(x);
+          std::vector<char> next = N.loaded_set(x, un);
+          same_set               = next == active;
+          active                 = std::move(next);
           // a set that comes back without a better iterate since: a cycle
           const auto seen_before =
               std::find_if(tried.begin(), tried.end(), [&](const auto &entry) {
