@@ -5,9 +5,11 @@
 #include <deal.II/base/quadrature_lib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace softgrain
 {
@@ -31,7 +33,103 @@ namespace softgrain
       c.mu             = wall.friction;
       return c;
     }
+
+    /// a candidate of boundary point @p point of body @p body against body @p other,
+    /// at @p xi on its segment or face @p segment with the normal @p normal, without
+    /// its terms
+    ContactCandidate
+    body_candidate(const unsigned int  body,
+                   const unsigned int  point,
+                   const unsigned int  other,
+                   const unsigned int  segment,
+                   const double        xi,
+                   const Tensor<1, 2> &normal,
+                   const double        mu)
+    {
+      ContactCandidate c;
+      c.contact.body    = body;
+      c.contact.node    = point;
+      c.contact.wall    = -1;
+      c.contact.other   = other;
+      c.contact.segment = segment;
+      c.contact.xi      = xi;
+      c.contact.normal  = normal;
+      c.mu              = mu;
+      return c;
+    }
+
+    /// Whether a smooth gap dips between two samples: g(t) on [0, 1], whose values
+    /// at the ends are @p ga and @p gb, from @p gap(t) = (g(t), what goes with it).
+    /// The parabola through g(0), g(1/2), g(1) gives a first guess of the lowest
+    /// point, the parabola through the lowest point and its neighbours a second. True
+    /// if g goes below min(ga, gb) - @p depth there; @p middle gets the point
+    /// t = 1/2, where the row goes: a fixed point of the face. (A row at the lowest
+    /// point itself chased it from step to step: the pressed lens moved, and steps
+    /// rocked.)
+    template <typename Gap, typename Value>
+    bool
+    interval_dip(const Gap   &gap,
+                 const double ga,
+                 const double gb,
+                 const double depth,
+                 Value       &middle)
+    {
+      // the vertex of the parabola through three points, or -1
+      const auto vertex = [](const double t0,
+                             const double g0,
+                             const double t1,
+                             const double g1,
+                             const double t2,
+                             const double g2) {
+        const double p = (t1 - t0) * (g1 - g2), q = (t1 - t2) * (g1 - g0);
+        const double denominator = p - q;
+        if (!(std::abs(denominator) > 0))
+          return -1.0;
+        const double t = t1 - 0.5 * ((t1 - t0) * p - (t1 - t2) * q) / denominator;
+        return t > 0 && t < 1 ? t : -1.0;
+      };
+      auto mid          = gap(0.5);
+      middle            = mid.second;
+      const double low  = std::min(ga, gb);
+      double       best = mid.first;
+      // a gap that is not convex between the samples does not dip below both
+      const double t1 = vertex(0, ga, 0.5, mid.first, 1, gb);
+      if (t1 > 0 && ga + gb - 2 * mid.first > 0 && best >= low - depth)
+        {
+          const double g1 = gap(t1).first;
+          best            = std::min(best, g1);
+          // the parabola through the lowest of the four points and its neighbours
+          const double ts[4] = {0, std::min(t1, 0.5), std::max(t1, 0.5), 1};
+          const double gs[4] = {
+              ga, t1 < 0.5 ? g1 : mid.first, t1 < 0.5 ? mid.first : g1, gb};
+          const unsigned int m = gs[1] <= gs[2] ? 1 : 2;
+          const double       t2 =
+              vertex(ts[m - 1], gs[m - 1], ts[m], gs[m], ts[m + 1], gs[m + 1]);
+          if (t2 > 0 && best >= low - depth)
+            best = std::min(best, gap(t2).first);
+        }
+      return best < low - depth;
+    }
+
   } // namespace
+
+  double
+  ContactDetection::dip_depth() const
+  {
+    // a dip shallower than half the penetration a step may end with needs no row
+    return 0.5 * settings.maximum_penetration;
+  }
+
+  double
+  ContactDetection::dip_threshold(const bool must, const bool held) const
+  {
+    // a row that was active in the last step stays until its point is dip_depth()
+    // above the lower sample: without this margin a row that closed its dip went, and
+    // came back with the dip (steps rocked)
+    return must   ? -std::numeric_limits<double>::infinity()
+           : held ? -dip_depth()
+                  : dip_depth();
+  }
 
   double
   ContactDetection::trusted_depth() const
@@ -60,12 +158,13 @@ namespace softgrain
                            const std::vector<double>             &wall_force,
                            const double                           h,
                            const std::set<NodeAntagonist>        &forced,
-                           double                                *too_deep) const
+                           double                                *too_deep,
+                           const std::set<NodeAntagonist>        &held) const
   {
     if (too_deep)
       *too_deep = 0;
     std::vector<ContactCandidate> candidates;
-    add_wall_candidates(bodies, walls, wall_force, h, forced, candidates);
+    add_wall_candidates(bodies, walls, wall_force, h, forced, held, candidates);
     if (!settings.body_contact.enabled || bodies.size() < 2)
       return candidates;
 
@@ -92,7 +191,7 @@ namespace softgrain
           if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end())
             pairs.push_back(pair);
         }
-    const PairSearch search{bodies, h, reach, forced, too_deep, candidates};
+    const PairSearch search{bodies, h, reach, forced, held, too_deep, candidates};
     // mortar: the finer boundary of a pair is the slave (its nodes carry the
     // multipliers), the lower index on a tie; one pass, no master/slave bias to undo
     for (const auto &[i, j] : pairs)
@@ -125,6 +224,7 @@ namespace softgrain
                                         const std::vector<double>             &wall_force,
                                         const double                           h,
                                         const std::set<NodeAntagonist>        &forced,
+                                        const std::set<NodeAntagonist>        &held,
                                         std::vector<ContactCandidate> &candidates) const
   {
     const double alert = settings.alert_distance;
@@ -146,7 +246,8 @@ namespace softgrain
     if (settings.discretisation.points_to_curve())
       {
         for (unsigned int b = 0; b < bodies.size(); ++b)
-          add_point_wall_candidates(bodies, b, walls, wall_reach, h, forced, candidates);
+          add_point_wall_candidates(
+              bodies, b, walls, wall_reach, h, forced, held, candidates);
         return;
       }
     for (unsigned int b = 0; b < bodies.size(); ++b)
@@ -258,17 +359,10 @@ namespace softgrain
             v_rel -= p.weights[k] * bodies[j].velocity[master[k]];
           if (!must && p.gap >= alert + 2 * h * std::max(-(p.normal * v_rel), 0.0))
             return;
-          ContactCandidate c;
-          c.contact.body    = i;
-          c.contact.node    = a;
-          c.contact.wall    = -1;
-          c.contact.other   = j;
-          c.contact.segment = p.segment;
-          c.contact.xi      = p.xi;
-          c.contact.normal  = p.normal;
-          c.mu              = settings.body_contact.friction;
-          c.n_terms         = 1 + n_master;
-          c.terms[0]        = {i, a, 1.0, {}};
+          ContactCandidate c = body_candidate(
+              i, a, j, p.segment, p.xi, p.normal, settings.body_contact.friction);
+          c.n_terms  = 1 + n_master;
+          c.terms[0] = {i, a, 1.0, {}};
           for (unsigned int k = 0; k < n_master; ++k)
             c.terms[1 + k] = {j, master[k], -p.weights[k], {}};
           c.gap0 = p.gap + h * (1 - settings.theta) * (p.normal * v_rel);
@@ -301,7 +395,7 @@ namespace softgrain
                                           const unsigned int            j,
                                           const dealii::BoundingBox<2> &box_j) const
   {
-    const auto &[bodies, h, reach, forced, too_deep, candidates] = search;
+    const auto &[bodies, h, reach, forced, held, too_deep, candidates] = search;
     const double                 alert  = settings.alert_distance;
     const BoundaryCurve         &slave  = *bodies[i].curve;
     const BoundaryCurve         &master = *bodies[j].curve;
@@ -400,42 +494,89 @@ namespace softgrain
       const std::vector<double>             &wall_reach,
       const double                           h,
       const std::set<NodeAntagonist>        &forced,
+      const std::set<NodeAntagonist>        &held,
       std::vector<ContactCandidate>         &candidates) const
   {
-    const BoundaryCurve         &curve = *bodies[b].curve;
-    const std::vector<Point<2>> &x     = bodies[b].position;
-    const unsigned int           n_q   = sample_xi.size();
-    const unsigned int           k     = curve.degree();
-    double                       N[16], dN[16];
-    for (unsigned int f = 0; f < curve.n_faces(); ++f)
-      for (unsigned int q = 0; q < n_q; ++q)
+    const BoundaryCurve         &curve     = *bodies[b].curve;
+    const std::vector<Point<2>> &x         = bodies[b].position;
+    const unsigned int           n_q       = sample_xi.size();
+    const unsigned int           k         = curve.degree();
+    const unsigned int           n_samples = curve.n_faces() * n_q;
+    // the point xi of face f: where it is, how fast it moves, its weights N_a(xi)
+    struct FacePoint
+    {
+      double       xi = 0, N[16];
+      Point<2>     p;
+      Tensor<1, 2> v;
+    };
+    const auto at = [&](const unsigned int f, const double xi) {
+      FacePoint fp;
+      fp.xi = xi;
+      double dN[16];
+      curve.shape(xi, fp.N, dN);
+      for (unsigned int a = 0; a <= k; ++a)
         {
-          curve.shape(sample_xi[q], N, dN);
-          const auto  &nodes = curve.face(f);
-          Point<2>     p;
-          Tensor<1, 2> v;
-          for (unsigned int a = 0; a <= k; ++a)
-            {
-              p += N[a] * x[nodes[a]];
-              v += N[a] * bodies[b].velocity[nodes[a]];
-            }
-          const unsigned int point = f * n_q + q;
-          for (unsigned int w = 0; w < walls.size(); ++w)
-            {
-              const double g    = walls[w].gap(p);
-              const double rate = walls[w].normal * v - walls[w].velocity;
-              if (g >= wall_reach[w] + 2 * h * std::max(-rate, 0.0) &&
-                  forced.count({b, point, static_cast<int>(w)}) == 0)
-                continue;
-              ContactCandidate c = wall_candidate(
-                  b, point, w, walls[w], g + h * (1 - settings.theta) * rate);
-              c.sample_point = true;
-              c.n_terms      = k + 1;
-              for (unsigned int a = 0; a <= k; ++a)
-                c.terms[a] = {b, nodes[a], N[a], {}};
-              candidates.push_back(c);
-            }
+          fp.p += fp.N[a] * x[curve.face(f)[a]];
+          fp.v += fp.N[a] * bodies[b].velocity[curve.face(f)[a]];
         }
+      return fp;
+    };
+    const auto add = [&](const unsigned int f,
+                         const FacePoint   &fp,
+                         const unsigned int point,
+                         const unsigned int w,
+                         const bool         must) {
+      const double g    = walls[w].gap(fp.p);
+      const double rate = walls[w].normal * fp.v - walls[w].velocity;
+      if (!must && g >= wall_reach[w] + 2 * h * std::max(-rate, 0.0))
+        return;
+      ContactCandidate c =
+          wall_candidate(b, point, w, walls[w], g + h * (1 - settings.theta) * rate);
+      c.sample_point = true;
+      c.n_terms      = k + 1;
+      for (unsigned int a = 0; a <= k; ++a)
+        c.terms[a] = {b, curve.face(f)[a], fp.N[a], {}};
+      candidates.push_back(c);
+    };
+    for (unsigned int f = 0; f < curve.n_faces(); ++f)
+      {
+        std::vector<FacePoint> samples;
+        for (unsigned int q = 0; q <= n_q; ++q)
+          samples.push_back(at(f, q < n_q ? sample_xi[q] : 1.0));
+        for (unsigned int q = 0; q < n_q; ++q)
+          for (unsigned int w = 0; w < walls.size(); ++w)
+            add(f,
+                samples[q],
+                f * n_q + q,
+                w,
+                forced.count({b, f * n_q + q, static_cast<int>(w)}) > 0);
+        // a row at the middle of two samples where the face dips below them
+        if (!settings.discretisation.midpoint_rows)
+          continue;
+        for (unsigned int w = 0; w < walls.size(); ++w)
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const unsigned int point = n_samples + f * n_q + q;
+              const int          wall  = static_cast<int>(w);
+              const bool         must  = forced.count({b, point, wall}) > 0;
+              const double       ga    = walls[w].gap(samples[q].p),
+                           gb          = walls[w].gap(samples[q + 1].p);
+              if (!must && std::min(ga, gb) >= wall_reach[w] + dip_depth())
+                continue;
+              const double xa = samples[q].xi, xb = samples[q + 1].xi;
+              FacePoint    middle;
+              if (interval_dip(
+                      [&](const double t) {
+                        FacePoint fp = at(f, xa + t * (xb - xa));
+                        return std::make_pair(walls[w].gap(fp.p), fp);
+                      },
+                      ga,
+                      gb,
+                      dip_threshold(must, held.count({b, point, wall}) > 0),
+                      middle))
+                add(f, middle, point, w, must);
+            }
+      }
   }
 
   void
@@ -444,18 +585,102 @@ namespace softgrain
                                          const unsigned int            j,
                                          const dealii::BoundingBox<2> &box_j) const
   {
-    const auto &[bodies, h, reach, forced, too_deep, candidates] = search;
+    const auto &[bodies, h, reach, forced, held, too_deep, candidates] = search;
     const double                 alert  = settings.alert_distance;
     const BoundaryCurve         &slave  = *bodies[i].curve;
     const BoundaryCurve         &master = *bodies[j].curve;
     const std::vector<Point<2>> &xs = bodies[i].position, &xm = bodies[j].position;
     const unsigned int           n_q = sample_xi.size();
     const unsigned int           ks = slave.degree(), km = master.degree();
-    const double                 trusted = trusted_depth();
-    auto                         box     = box_j;
+    const unsigned int           n_samples = slave.n_faces() * n_q;
+    const double                 trusted   = trusted_depth();
+    auto                         box       = box_j;
     box.extend(reach);
     const bool any_forced = !forced.empty();
-    double     N[16], dN[16], M[16], dM[16];
+    const int  antagonist = -1 - static_cast<int>(j);
+    // the point xi of a slave face against the master curve: its closest point there
+    // (on master face `face`, at eta, with the outward normal n) and its gap
+    struct CurvePoint
+    {
+      double       xi = 0, N[16];
+      Point<2>     p;
+      Tensor<1, 2> v, tangent, n;
+      unsigned int face = 0;
+      double       eta = 0, gap = std::numeric_limits<double>::infinity();
+      /// whether its outward normal faces the master's
+      bool facing = false;
+    };
+    // on the face of the closest polygon segment or one of its two neighbours
+    const auto at = [&](const unsigned int f, const double xi) {
+      CurvePoint cp;
+      cp.xi             = xi;
+      const auto &nodes = slave.face(f);
+      double      dN[16];
+      slave.shape(xi, cp.N, dN);
+      for (unsigned int a = 0; a <= ks; ++a)
+        {
+          cp.p += cp.N[a] * xs[nodes[a]];
+          cp.v += cp.N[a] * bodies[i].velocity[nodes[a]];
+          cp.tangent += dN[a] * xs[nodes[a]];
+        }
+      const unsigned int face0 =
+          master.face_of_segment(BodyContact::project_on_polygon(cp.p, xm).segment);
+      double distance = std::numeric_limits<double>::max();
+      for (const unsigned int g : {face0 + master.n_faces() - 1, face0, face0 + 1})
+        {
+          const auto [eta, d2] = master.closest_point(g % master.n_faces(), cp.p, xm);
+          if (d2 < distance)
+            {
+              distance = d2;
+              cp.eta   = eta;
+              cp.face  = g % master.n_faces();
+            }
+        }
+      cp.n   = master.normal(cp.face, cp.eta, xm);
+      cp.gap = cp.n * (cp.p - master.point(cp.face, cp.eta, xm));
+      // facing surfaces only: the slave's outward normal against the master's
+      const Tensor<1, 2> n_s({cp.tangent[1], -cp.tangent[0]});
+      cp.facing = n_s * cp.n <= -MortarRow::facing_cosine * n_s.norm();
+      return cp;
+    };
+    // the row of a point, if it is a candidate
+    const auto add = [&](const unsigned int f,
+                         const CurvePoint  &cp,
+                         const unsigned int point,
+                         const bool         must) {
+      // too deep to be trusted, whichever way it faces (as for the node rows)
+      if (cp.gap <= -trusted)
+        {
+          if (too_deep)
+            *too_deep = std::max(*too_deep, -cp.gap);
+          return;
+        }
+      if (!must && !cp.facing)
+        return;
+      if (!must && cp.gap >= reach)
+        return;
+      double M[16], dM[16];
+      master.shape(cp.eta, M, dM);
+      const auto  &master_nodes = master.face(cp.face);
+      Tensor<1, 2> v_rel        = cp.v;
+      for (unsigned int c = 0; c <= km; ++c)
+        v_rel -= M[c] * bodies[j].velocity[master_nodes[c]];
+      if (!must && cp.gap >= alert + 2 * h * std::max(-(cp.n * v_rel), 0.0))
+        return;
+      const auto      &nodes = slave.face(f);
+      ContactCandidate c     = body_candidate(
+          i, point, j, cp.face, cp.eta, cp.n, settings.body_contact.friction);
+      c.sample_point = true;
+      c.n_terms      = 0;
+      for (unsigned int a = 0; a <= ks; ++a)
+        c.terms[c.n_terms++] = {i, nodes[a], cp.N[a], {}};
+      for (unsigned int b = 0; b <= km; ++b)
+        c.terms[c.n_terms++] = {j, master_nodes[b], -M[b], {}};
+      c.gap0 = cp.gap + h * (1 - settings.theta) * (cp.n * v_rel);
+      candidates.push_back(c);
+    };
+    const bool              dips = settings.discretisation.midpoint_rows;
+    std::vector<CurvePoint> samples(n_q + 1);
     for (unsigned int f = 0; f < slave.n_faces(); ++f)
       {
         const auto &nodes = slave.face(f);
@@ -466,78 +691,57 @@ namespace softgrain
           near = near || box.point_inside(xs[a]);
         if (!near)
           continue;
-        for (unsigned int q = 0; q < n_q; ++q)
+        for (unsigned int q = 0; q <= n_q; ++q)
           {
-            const unsigned int point = f * n_q + q;
-            const bool         must =
-                any_forced && forced.count({i, point, -1 - static_cast<int>(j)}) > 0;
-            slave.shape(sample_xi[q], N, dN);
-            Point<2>     p;
-            Tensor<1, 2> v, tangent;
-            for (unsigned int a = 0; a <= ks; ++a)
-              {
+            samples[q].gap    = std::numeric_limits<double>::infinity();
+            samples[q].facing = false;
+            const double xi   = q < n_q ? sample_xi[q] : 1.0;
+            const bool   must =
+                q < n_q && any_forced && forced.count({i, f * n_q + q, antagonist}) > 0;
+            // the face's end (the next face's first sample) only for the dips
+            if (q == n_q && !dips)
+              break;
+            Point<2> p;
+            {
+              double N[16], dN[16];
+              slave.shape(xi, N, dN);
+              for (unsigned int a = 0; a <= ks; ++a)
                 p += N[a] * xs[nodes[a]];
-                v += N[a] * bodies[i].velocity[nodes[a]];
-                tangent += dN[a] * xs[nodes[a]];
-              }
+            }
             if (!must && !box.point_inside(p))
               continue;
-            // the closest point of the master curve: on the face of the closest
-            // polygon segment or on one of its two neighbours
-            const auto         projection = BodyContact::project_on_polygon(p, xm);
-            const unsigned int face0      = master.face_of_segment(projection.segment);
-            unsigned int       face       = face0;
-            double             eta = 0, distance = std::numeric_limits<double>::max();
-            for (const unsigned int g : {face0 + master.n_faces() - 1, face0, face0 + 1})
-              {
-                const auto [xi, d2] = master.closest_point(g % master.n_faces(), p, xm);
-                if (d2 < distance)
-                  {
-                    distance = d2;
-                    eta      = xi;
-                    face     = g % master.n_faces();
-                  }
-              }
-            const Point<2>     on_master = master.point(face, eta, xm);
-            const Tensor<1, 2> n         = master.normal(face, eta, xm);
-            const double       gap       = n * (p - on_master);
-            // too deep to be trusted, whichever way it faces (as for the node rows)
-            if (gap <= -trusted)
-              {
-                if (too_deep)
-                  *too_deep = std::max(*too_deep, -gap);
-                continue;
-              }
-            // facing surfaces only: the slave's outward normal against the master's
-            const Tensor<1, 2> n_s({tangent[1], -tangent[0]});
-            if (!must && n_s * n > -MortarRow::facing_cosine * n_s.norm())
+            samples[q] = at(f, xi);
+            if (q < n_q)
+              add(f, samples[q], f * n_q + q, must);
+          }
+        // a row at the middle of two samples of the face where the curves cross
+        // between them: two convex curves pressed together with their closest points
+        // between the samples overlap in a lens whose ends the samples hold
+        if (!dips)
+          continue;
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const unsigned int point = n_samples + f * n_q + q;
+            const bool   must = any_forced && forced.count({i, point, antagonist}) > 0;
+            const double ga = samples[q].gap, gb = samples[q + 1].gap;
+            // between two points that face the master, neither too deep nor too far
+            if (!(samples[q].facing && samples[q + 1].facing) ||
+                std::max(ga, gb) >= trusted || std::min(ga, gb) <= -trusted)
               continue;
-            if (!must && gap >= reach)
+            if (!must && std::min(ga, gb) >= reach + dip_depth())
               continue;
-            master.shape(eta, M, dM);
-            const auto  &master_nodes = master.face(face);
-            Tensor<1, 2> v_rel        = v;
-            for (unsigned int c = 0; c <= km; ++c)
-              v_rel -= M[c] * bodies[j].velocity[master_nodes[c]];
-            if (!must && gap >= alert + 2 * h * std::max(-(n * v_rel), 0.0))
-              continue;
-            ContactCandidate c;
-            c.contact.body    = i;
-            c.contact.node    = point;
-            c.contact.wall    = -1;
-            c.contact.other   = j;
-            c.contact.segment = face;
-            c.contact.xi      = eta;
-            c.contact.normal  = n;
-            c.mu              = settings.body_contact.friction;
-            c.sample_point    = true;
-            c.n_terms         = 0;
-            for (unsigned int a = 0; a <= ks; ++a)
-              c.terms[c.n_terms++] = {i, nodes[a], N[a], {}};
-            for (unsigned int b = 0; b <= km; ++b)
-              c.terms[c.n_terms++] = {j, master_nodes[b], -M[b], {}};
-            c.gap0 = gap + h * (1 - settings.theta) * (n * v_rel);
-            candidates.push_back(c);
+            const double xa = samples[q].xi, xb = samples[q + 1].xi;
+            CurvePoint   middle;
+            if (interval_dip(
+                    [&](const double t) {
+                      CurvePoint cp = at(f, xa + t * (xb - xa));
+                      return std::make_pair(cp.gap, cp);
+                    },
+                    ga,
+                    gb,
+                    dip_threshold(must, held.count({i, point, antagonist}) > 0),
+                    middle))
+              add(f, middle, point, must);
           }
       }
   }

@@ -19,8 +19,11 @@ namespace softgrain
         "through the other body's boundary nodes; points to curve: one constraint per "
         "sample point of every face of the curved boundary (Points per face) against "
         "a wall or the closest point of the other body's curved boundary, both ways "
-        "with Body contact/Two passes (Gauss-point-to-segment on the curves; Body "
-        "contact/Master surface does not apply to it, nor to mortar).");
+        "with Body contact/Two passes, and midpoint rows where the gap dips between "
+        "them (Gauss-point-to-segment on the curves; Body contact/Master surface does "
+        "not apply to it, nor to mortar; with Time integration/Maximum penetration = "
+        "1e-4 and Contact solver/Active set = proximal, as in "
+        "prm/isotropic_compression_curved.prm).");
     prm.declare_entry(
         "Multipliers",
         "standard",
@@ -30,11 +33,21 @@ namespace softgrain
         "to it (piecewise linear between the faces' support points; the same for k = "
         "1), whose rows reach over one node spacing instead of a face.");
     prm.declare_entry("Points per face",
-                      "4",
+                      "6",
                       Patterns::Integer(1, 16),
                       "Points to curve: the sample points of a face, the Gauss-Lobatto "
                       "points of this many + 1 on the face without its end (each vertex "
-                      "once; for Q2, 4 hold its support points) [-].");
+                      "once; for Q2, an even number holds its support points) [-].");
+    prm.declare_entry(
+        "Midpoint rows",
+        "true",
+        Patterns::Bool(),
+        "Points to curve: a row at the middle of two neighbouring sample points of a "
+        "face where the gap between them dips more than half of Time "
+        "integration/Maximum penetration below both (two convex curves pressed "
+        "together between the samples: a lens whose ends the samples hold). It stays "
+        "while it carries force and its point is no more than that above the lower "
+        "sample.");
     prm.leave_subsection();
   }
 
@@ -48,6 +61,7 @@ namespace softgrain
                                                          : Method::node_to_segment;
     points_per_face        = prm.get_integer("Points per face");
     linear_multipliers     = prm.get("Multipliers") == "linear";
+    midpoint_rows          = prm.get_bool("Midpoint rows");
     prm.leave_subsection();
   }
 } // namespace softgrain

@@ -18,11 +18,12 @@ namespace softgrain
                        const ContactDiscretisation   &discretisation)
     {
       ContactDetection::Settings s;
-      s.theta          = parameters.theta;
-      s.alert_distance = parameters.alert_distance * length_scale;
-      s.length_scale   = length_scale;
-      s.body_contact   = body_contact;
-      s.discretisation = discretisation;
+      s.theta               = parameters.theta;
+      s.alert_distance      = parameters.alert_distance * length_scale;
+      s.length_scale        = length_scale;
+      s.body_contact        = body_contact;
+      s.discretisation      = discretisation;
+      s.maximum_penetration = parameters.maximum_penetration * length_scale;
       return s;
     }
 
@@ -101,7 +102,13 @@ namespace softgrain
     kinematics.reserve(bodies.size());
     for (const auto &body : bodies)
       kinematics.push_back(body->kinematics());
-    return detection.detect(kinematics, walls, wall_force, h, forced, too_deep);
+    // the contacts that carry force now (points to curve keeps their rows between
+    // sample points while there is a dip)
+    std::set<NodeAntagonist> held;
+    if (detection.rows_follow_dips())
+      for (const Contact &c : active)
+        held.insert(node_antagonist(c));
+    return detection.detect(kinematics, walls, wall_force, h, forced, too_deep, held);
   }
 
   StepReport

@@ -127,15 +127,12 @@ TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
 
 namespace
 {
-  /// The 9-disk sample to P/E = 0.5 with points to curve (8 points per Q2 face, end
-  /// states held within 1e-4 d) and @p solver's lines in subsection Contact solver
-  /// (nothing written):
-  /// the equilibrium checks, phi_fe < 1, and the curves' overlap below
-  /// @p overlap_below_last at every level but the last and @p overlap_last there.
+  /// The 9-disk sample to P/E = 0.5 with points to curve (6 points per Q2 face and
+  /// their midpoint rows, end states held within 1e-4 d) and @p solver's lines in
+  /// subsection Contact solver (nothing written): the equilibrium checks, phi_fe < 1,
+  /// and the curves' overlap below @p overlap at every level.
   void
-  expect_points_to_curve_levels(const std::string &solver,
-                                const double       overlap_below_last,
-                                const double       overlap_last)
+  expect_points_to_curve_levels(const std::string &solver, const double overlap)
   {
     const auto levels =
         compress("1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3, 0.5",
@@ -143,7 +140,7 @@ namespace
                  std::filesystem::temp_directory_path() / "softgrain_compression",
                  "subsection Contact discretisation\n"
                  " set Method = points to curve\n"
-                 " set Points per face = 8\nend\n"
+                 " set Points per face = 6\nend\n"
                  "subsection Time integration\n"
                  " set Maximum penetration = 1e-4\nend\n"
                  "subsection Contact solver\n" +
@@ -153,35 +150,31 @@ namespace
     for (std::size_t l = 0; l < levels.size(); ++l)
       {
         SCOPED_TRACE("level " + std::to_string(l + 1));
-        EXPECT_LT(levels[l].max_overlap,
-                  l + 1 < levels.size() ? overlap_below_last : overlap_last);
+        EXPECT_LT(levels[l].max_overlap, overlap);
         EXPECT_LT(levels[l].phi_fe, 1.0);
       }
     EXPECT_GT(levels.back().phi_fe, 0.96);
   }
 } // namespace
 
-// Contact on the curved boundaries (Contact discretisation/Method = points to curve, 8
-// points per Q2 face, both ways, and end states held within 1e-4 d): the bodies' own
-// curves overlap by 6.6e-5 to 1.3e-4 of a disk's area (measured 2026-12-22), where node
-// to segment on the same sample leaves 3.5e-3 at P/E = 1e-4 and 3.6e-2 at 0.5 (the lens
-// between the polygon and the curves, then the zigzag fold of doc/contact.md). So the
-// bodies' own area gives phi < 1.
+// Contact on the curved boundaries (Contact discretisation/Method = points to curve, 6
+// points per Q2 face and their midpoint rows, both ways, end states held within 1e-4 d,
+// the proximal active set method for the redundant rows): the bodies' own curves
+// overlap by 1.6e-5 to 6.4e-5 of a disk's area (measured 2026-12-23), where node to
+// segment on the same sample leaves 3.5e-3 at P/E = 1e-4 and 3.6e-2 at 0.5 (the lens
+// between the polygon and the curves, then the zigzag fold of doc/contact.md), and the
+// sample points alone (8 per face, no midpoint rows) 5e-5 to 3.6e-4: the lens between
+// two samples of each body. So the bodies' own area gives phi < 1.
 TEST(IsotropicCompression, PointsToCurveKeepTheCurvedBoundariesApart)
 {
-  expect_points_to_curve_levels("", 1.5e-4, 1.5e-4);
+  expect_points_to_curve_levels(" set Active set = proximal\n", 1e-4);
 }
 
-// The same with the proximal active set method (Contact solver/Active set = proximal),
-// which solves the redundant point rows' contact problems 2-3x faster (doc/contact.md):
-// the same checks, and the overlap below 1.5e-4 up to P/E = 0.3. At 0.5 this run ends in
-// another configuration, with a lens of 3.6e-4 of a disk's area between two bodies
-// (between the sample points of two faces; measured 2026-12-23). The plain method ends
-// there too with Contact solver/Tolerance = 1e-6 or 1e-7 (3.6e-4 both): the 1.3e-4 of the
-// test above at 0.5 is that one trajectory's.
-TEST(IsotropicCompression, PointsToCurveWithTheProximalActiveSet)
+// The same with the plain active set method (slower on these rows: doc/contact.md),
+// whose equilibria must be the same physics: overlap 1.6e-5 to 6.8e-5 measured.
+TEST(IsotropicCompression, PointsToCurveWithThePlainActiveSet)
 {
-  expect_points_to_curve_levels(" set Active set = proximal\n", 1.5e-4, 4e-4);
+  expect_points_to_curve_levels(" set Active set = plain\n", 1e-4);
 }
 
 // Friction mu = 0.2 to P/E = 0.3. With walls of mass 0.01 and the contact error measured

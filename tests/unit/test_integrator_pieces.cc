@@ -553,6 +553,122 @@ TEST(ContactDetection, ForcedPairBeyondTheBroadPhaseIsACandidate)
   EXPECT_NEAR(forced[0].gap0, 0.3, 1e-14);
 }
 
+// Points to curve between two sample points. Two Q2 disks of radius 1 (8 faces, nodes
+// on the circles), their centres 2 - delta apart, turned so that the closest points
+// (angle 0 of the left one, 180 degrees of the right one) sit a third of the way into a
+// face: between the samples xi = 0.173 and 0.5 of 4 points per face. The disks overlap
+// in a lens of depth delta = 0.01 whose ends lie beyond those samples (gap +0.006 there):
+// without midpoint rows no row sees it. With them each disk gets one row at the middle
+// of that interval (row 32 + 4 f + q of the 32 sample rows), gap -delta up to the Q2
+// curves' departure from the circles (and its own position on the face), against the
+// other's curve; none for a dip shallower than half the maximum penetration, unless the
+// row is held (it carried force in the last step) and the dip is within that depth.
+// Against a wall: a disk 0.005 into the plane y = -1 between the same samples.
+TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
+{
+  const double       delta = 0.01, pi = std::acos(-1.0);
+  const unsigned int n_faces = 8, n_q = 4, n_samples = n_faces * n_q;
+  const auto         disk = [&](const Point<2> &centre, const double start) {
+    std::vector<Point<2>> x;
+    for (unsigned int a = 0; a < 2 * n_faces; ++a)
+      {
+        const double angle = start + a * pi / n_faces;
+        x.emplace_back(centre[0] + std::cos(angle), centre[1] + std::sin(angle));
+      }
+    return x;
+  };
+  std::vector<unsigned int> vertices;
+  for (unsigned int a = 0; a < 2 * n_faces; a += 2)
+    vertices.push_back(a);
+  // the closest points at xi = 1/3 of face 0 (left) and of face 3 (right)
+  const double          face_angle = 2 * pi / n_faces;
+  std::vector<Point<2>> left       = disk(Point<2>(0, 0), -face_angle / 3),
+                        right      = disk(Point<2>(2 - delta, 0),
+                                     pi - face_angle / 3 - 3 * face_angle);
+  const BoundaryCurve left_curve(2, left, vertices), right_curve(2, right, vertices);
+  std::vector<BoundaryKinematics> bodies = {at_rest(left), at_rest(right)};
+  bodies[0].curve                        = &left_curve;
+  bodies[1].curve                        = &right_curve;
+
+  const auto settings = [&](const bool midpoint_rows) {
+    ContactDetection::Settings s     = detection_settings(0.05, true, true);
+    s.discretisation.method          = ContactDiscretisation::Method::points_to_curve;
+    s.discretisation.points_per_face = n_q;
+    s.discretisation.midpoint_rows   = midpoint_rows;
+    s.maximum_penetration            = 1e-4;
+    return s;
+  };
+  const auto lowest_gap = [](const std::vector<ContactCandidate> &candidates) {
+    double g = 1;
+    for (const auto &c : candidates)
+      g = std::min(g, c.gap0);
+    return g;
+  };
+  const auto without = ContactDetection(settings(false)).detect(bodies, {}, {}, 0.1);
+  ASSERT_FALSE(without.empty());
+  EXPECT_GT(lowest_gap(without), 0.004);
+
+  const auto with = ContactDetection(settings(true)).detect(bodies, {}, {}, 0.1);
+  std::vector<const ContactCandidate *> midpoint;
+  for (const auto &c : with)
+    if (c.contact.node >= n_samples)
+      midpoint.push_back(&c);
+  ASSERT_EQ(midpoint.size(), 2u);
+  EXPECT_EQ(with.size(), without.size() + 2);
+  const double xi_mid = 0.5 * (0.5 + 0.5 * (1 - std::sqrt(3.0 / 7)));
+  for (const ContactCandidate *c : midpoint)
+    {
+      const bool         on_left = c->contact.body == 0;
+      const unsigned int f       = on_left ? 0 : 3;
+      EXPECT_EQ(c->contact.node, n_samples + f * n_q + 1);
+      EXPECT_EQ(c->contact.other, on_left ? 1u : 0u);
+      EXPECT_NEAR(c->gap0, -delta, 1.5e-3);
+      // the row's point: sum_b N_b(xi_mid) x_b of the slave face
+      const BoundaryCurve &curve    = on_left ? left_curve : right_curve;
+      const Point<2>       expected = curve.point(f, xi_mid, on_left ? left : right);
+      Point<2>             point;
+      for (unsigned int k = 0; k < c->n_terms; ++k)
+        if (c->terms[k].body == c->contact.body)
+          point += c->terms[k].coefficient * (on_left ? left : right)[c->terms[k].node];
+      EXPECT_LT(point.distance(expected), 1e-14);
+    }
+  EXPECT_NEAR(lowest_gap(with), -delta, 1.5e-3);
+
+  // a dip (0.016 below the samples) shallower than half the maximum penetration (0.04):
+  // no row, unless it is held
+  const auto tolerant = [&]() {
+    ContactDetection::Settings s = settings(true);
+    s.maximum_penetration        = 0.04;
+    return ContactDetection(s);
+  }();
+  EXPECT_EQ(tolerant.detect(bodies, {}, {}, 0.1).size(), without.size());
+  const auto held =
+      tolerant.detect(bodies, {}, {}, 0.1, {}, nullptr, {{0, n_samples + 1, -2}});
+  ASSERT_EQ(held.size(), without.size() + 1);
+  EXPECT_NE(find_candidate(held, 0, n_samples + 1, -1, 3), nullptr);
+  EXPECT_EQ(find_candidate(held, 0, n_samples + 1, -1, 3)->contact.other, 1u);
+
+  // against the wall y = -1 (normal +y): the disk centred at (0, -0.005), turned so
+  // that its lowest point is a third into face 5; the samples' gaps +0.003
+  const double          into = 0.005;
+  std::vector<Point<2>> low =
+      disk(Point<2>(0, -into), -pi / 2 - face_angle / 3 - 5 * face_angle);
+  const BoundaryCurve             low_curve(2, low, vertices);
+  std::vector<BoundaryKinematics> one = {at_rest(low)};
+  one[0].curve                        = &low_curve;
+  const std::vector<RigidWall> floor  = {fixed_wall(0, 1, -1, 0)};
+  const auto                   on_wall_without =
+      ContactDetection(settings(false)).detect(one, floor, {0.0}, 0.1);
+  const auto on_wall = ContactDetection(settings(true)).detect(one, floor, {0.0}, 0.1);
+  EXPECT_GT(lowest_gap(on_wall_without), 0.002);
+  ASSERT_EQ(on_wall.size(), on_wall_without.size() + 1);
+  const ContactCandidate *row = find_candidate(on_wall, 0, n_samples + 5 * n_q + 1, 0);
+  ASSERT_NE(row, nullptr);
+  // the middle of the interval, by the wall's exact gap of that point
+  EXPECT_NEAR(row->gap0, low_curve.point(5, xi_mid, low)[1] + 1, 1e-14);
+  EXPECT_NEAR(row->gap0, -into, 1.5e-3);
+}
+
 // ========================================================================= warm start
 
 // The key of a contact: a wall contact by (body, node, wall) whatever its segment

@@ -77,8 +77,10 @@ namespace softgrain
     /// master: the master normal under each quadrature point, so that a uniform
     /// multiplier is a uniform pressure on the curve, not on its chords)
     bool pointwise_normals = false;
-    /// whether contact.node is a sample point of a face (points to curve: the index
-    /// f * points_per_face + q), whose terms are the face's nodes with N_b(xi_q)
+    /// whether contact.node is a point of a face (points to curve: sample q of face f
+    /// is f * points_per_face + q, the midpoint row between samples q and q + 1 is
+    /// that + n_faces * points_per_face), whose terms are the face's nodes with
+    /// N_b(xi) at the point
     bool        sample_point = false;
     unsigned    n_terms      = 0;
     ContactTerm terms[max_terms];

@@ -8,6 +8,7 @@
 
 #include <deal.II/base/bounding_box.h>
 
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -34,9 +35,12 @@ namespace softgrain
   public:
     struct Settings
     {
-      double                  theta = 1; ///< Moreau-Jean theta (for the gap offsets) [-]
-      double                  alert_distance = 0; ///< [m]
-      double                  length_scale   = 1; ///< the body size d [m]
+      double theta          = 1; ///< Moreau-Jean theta (for the gap offsets) [-]
+      double alert_distance = 0; ///< [m]
+      double length_scale   = 1; ///< the body size d [m]
+      /// the penetration a step may end with (Time integration/Maximum penetration)
+      /// [m]; points to curve's midpoint rows take dips of half this
+      double maximum_penetration = std::numeric_limits<double>::infinity();
       BodyContact::Parameters body_contact;
       ContactDiscretisation   discretisation;
     };
@@ -53,14 +57,24 @@ namespace softgrain
     /// The candidates at the given state: pairs within reach of a step @p h, and the
     /// @p forced ones whatever their gap. @p wall_force: the walls' contact force of
     /// the last step [N/m]. @p too_deep, if given, gets the depth of the deepest node
-    /// that is too deep to be trusted (0 if none).
+    /// that is too deep to be trusted (0 if none). @p held: the contacts that carry
+    /// force (points to curve keeps their midpoint rows while their dips last).
     std::vector<ContactCandidate>
     detect(const std::vector<BoundaryKinematics> &bodies,
            const std::vector<RigidWall>          &walls,
            const std::vector<double>             &wall_force,
            double                                 h,
            const std::set<NodeAntagonist>        &forced   = {},
-           double                                *too_deep = nullptr) const;
+           double                                *too_deep = nullptr,
+           const std::set<NodeAntagonist>        &held     = {}) const;
+
+    /// whether detect() needs the contacts that carry force (@p held): points to
+    /// curve with midpoint rows
+    bool
+    rows_follow_dips() const
+    {
+      return settings.discretisation.rows_follow_dips();
+    }
 
   private:
     void
@@ -69,12 +83,21 @@ namespace softgrain
                         const std::vector<double>             &wall_force,
                         double                                 h,
                         const std::set<NodeAntagonist>        &forced,
+                        const std::set<NodeAntagonist>        &held,
                         std::vector<ContactCandidate>         &candidates) const;
     /// the depth below which a row against another body is not trusted (its closest
     /// point may be on the far side): the alert distance, at least
     /// trusted_depth_fraction of the body size [m]
     double
     trusted_depth() const;
+    /// points to curve: the depth below both samples at which a dip between them
+    /// takes a midpoint row [m]
+    double
+    dip_depth() const;
+    /// the depth a dip needs for its midpoint row: any if the row is @p must (forced),
+    /// -dip_depth() if it is @p held (carried force in the last step), else dip_depth()
+    double
+    dip_threshold(bool must, bool held) const;
 
     /// What the pair searches of one detection share: the bodies, the step, the
     /// reach of the broad phase, the forced pairs, and where the results go.
@@ -83,6 +106,7 @@ namespace softgrain
       const std::vector<BoundaryKinematics> &bodies;
       double                                 h, reach;
       const std::set<NodeAntagonist>        &forced;
+      const std::set<NodeAntagonist>        &held;
       double                                *too_deep;
       std::vector<ContactCandidate>         &candidates;
     };
@@ -107,6 +131,7 @@ namespace softgrain
                               const std::vector<double>             &wall_reach,
                               double                                 h,
                               const std::set<NodeAntagonist>        &forced,
+                              const std::set<NodeAntagonist>        &held,
                               std::vector<ContactCandidate>         &candidates) const;
     /// points to curve: the sample points of body @p i against the curve of body @p j
     void

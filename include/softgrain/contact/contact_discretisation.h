@@ -27,7 +27,10 @@ namespace softgrain
     bool linear_multipliers = false;
     /// points to curve: the sample points of a face, xi_q = the Gauss-Lobatto points
     /// of points_per_face + 1 points on [0, 1] without xi = 1 (each vertex once)
-    unsigned int points_per_face = 4;
+    unsigned int points_per_face = 6;
+    /// points to curve: a row at the middle of two neighbouring sample points where
+    /// the gap between them dips below both (doc/contact.md)
+    bool midpoint_rows = true;
 
     bool
     mortar() const
@@ -38,6 +41,13 @@ namespace softgrain
     points_to_curve() const
     {
       return method == Method::points_to_curve;
+    }
+    /// whether rows come and go with the dips between sample points, so that the
+    /// detection needs the contacts that carry force
+    bool
+    rows_follow_dips() const
+    {
+      return points_to_curve() && midpoint_rows;
     }
     /// whether the contact needs the bodies' curved faces
     bool
