@@ -248,12 +248,13 @@ namespace softgrain
 
         // --- measurements at equilibrium
         row.P_over_E = walls.contact_pressure(integrator.wall_contact_forces()) / E;
-        // phi from the boundary polygons: the contact geometry (node-to-segment keeps
-        // nodes outside the other bodies' polygons, not the curved element edges
-        // between them), so sum of polygon areas <= box area; the finite-element areas
-        // exceed the polygons by the edge bulges (2.5 % at 16 boundary nodes: a
-        // regular 16-gon has 0.9745 of its circle's area, the Q2 disk 0.9992) and can
-        // give phi > 1 near full compression
+        // phi from the geometry the contact keeps apart. Node to segment keeps nodes
+        // outside the other bodies' polygons, not the curved element edges between
+        // them: phi from the polygons, so sum of polygon areas <= box area; the
+        // finite-element areas exceed the polygons by the edge bulges (2.5 % at 16
+        // boundary nodes: a regular 16-gon has 0.9745 of its circle's area, the Q2 disk
+        // 0.9992) and can give phi > 1 near full compression. Mortar and points to
+        // curve act on the curved faces: phi from the bodies' own areas (phi_fe)
         double solid = 0;
         for (unsigned int b = 0; b < bodies.size(); ++b)
           {
@@ -262,9 +263,11 @@ namespace softgrain
             row.max_area_change =
                 std::max(row.max_area_change, std::abs(A - area_0[b]) / area_0[b]);
           }
-        const double box                          = walls.width() * walls.height();
-        row.phi_fe                                = solid / box;
-        row.phi                                   = polygon_areas(integrator) / box;
+        const double box = walls.width() * walls.height();
+        row.phi_fe       = solid / box;
+        row.phi          = common.contact_discretisation.on_curve()
+                               ? row.phi_fe
+                               : polygon_areas(integrator) / box;
         std::tie(row.granular, row.node_contacts) = granular_now();
         row.max_penetration = row.run.max_penetration / packing.d_min;
         row.penetration     = row.run.last.max_penetration / packing.d_min;

@@ -195,7 +195,12 @@ namespace softgrain
         // repeated with the contacts linearised at its end state x1:
         //   g(x) ~ g(x1) + n1 . (x - x1), x - x1 = h theta (v_rel - v1_rel),
         // kept beside the start's (a node at a reflex vertex needs both segments)
-        if (body_penetration <= tolerance && forced.size() == n_forced)
+        // (and a step whose end state is deeper than Maximum penetration is repeated
+        // too: below the missed-node tolerance it was taken as it was, and points to
+        // curve at N_p = 256 ended two levels 1e-3 d inside, with lenses of 3e-4)
+        if (body_penetration <=
+                std::min(tolerance, settings.maximum_penetration * length_scale) &&
+            forced.size() == n_forced)
           return report;
         std::vector<ContactCandidate> at_end_linearised;
         for (auto c : at_end)
