@@ -160,7 +160,7 @@ namespace
 // Contact on the curved boundaries (Contact discretisation/Method = points to curve, 6
 // points per Q2 face and their midpoint rows, both ways, end states held within 1e-4 d,
 // the proximal active set method for the redundant rows): the bodies' own curves
-// overlap by 1.6e-5 to 6.4e-5 of a disk's area (measured 2026-12-23), where node to
+// overlap by 1.6e-5 to 6.5e-5 of a disk's area (measured 2026-12-23), where node to
 // segment on the same sample leaves 3.5e-3 at P/E = 1e-4 and 3.6e-2 at 0.5 (the lens
 // between the polygon and the curves, then the zigzag fold of doc/contact.md), and the
 // sample points alone (8 per face, no midpoint rows) 5e-5 to 3.6e-4: the lens between
@@ -171,7 +171,8 @@ TEST(IsotropicCompression, PointsToCurveKeepTheCurvedBoundariesApart)
 }
 
 // The same with the plain active set method (slower on these rows: doc/contact.md),
-// whose equilibria must be the same physics: overlap 1.6e-5 to 6.8e-5 measured.
+// whose equilibria must be the same physics (overlap 1.6e-5 to 6.8e-5 measured before
+// steps ending deeper than Maximum penetration were repeated).
 TEST(IsotropicCompression, PointsToCurveWithThePlainActiveSet)
 {
   expect_points_to_curve_levels(" set Active set = plain\n", 1e-4);
