@@ -72,11 +72,13 @@ namespace softgrain
         "Maximum penetration",
         "5e-3",
         Patterns::Double(1e-6, 1),
-        "A step whose end state still has a node deeper than this fraction of the "
-        "body size inside another body, after three repeats with the contacts "
-        "linearised at the end state, is rejected, and the scene cuts the time step. "
-        "The linearised gap misses the change of a node sliding along a turning "
-        "segment, which is second order in the step [-].");
+        "A step whose end state has a node (or contact point) deeper than this "
+        "fraction of the body size inside another body is repeated with the contacts "
+        "linearised at the end state; if it is still deeper after three repeats, it "
+        "is rejected, and the scene cuts the time step. The linearised gap misses the "
+        "change of a node sliding along a turning segment, which is second order in "
+        "the step. Points to curve's midpoint rows take the dips deeper than half of "
+        "it [-].");
     prm.declare_entry(
         "Tangent reuse tolerance",
         "0",
