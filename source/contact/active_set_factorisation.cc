@@ -334,12 +334,23 @@ namespace softgrain
         return true;
       // the capacitance system can be ill-conditioned where the factor is not: the
       // residual on A decides, and a new base is the remedy
-      double                residual = 0, size = 0;
-      const Eigen::VectorXd Nx = apply_N(x);
+      // (on A's rows only: a third of the candidates at the dense levels)
+      std::vector<double> wall_sum(walls.size(), 0.0);
+      for (std::size_t w = 0; w < walls.size(); ++w)
+        for (const unsigned int i : walls[w]->contacts)
+          wall_sum[w] += x(i);
+      std::vector<double> on_walls(nc, 0.0);
+      for (std::size_t w = 0; w < walls.size(); ++w)
+        for (const unsigned int i : walls[w]->contacts)
+          on_walls[i] += walls[w]->coefficient * wall_sum[w];
+      double residual = 0, size = 0;
       for (unsigned int i = 0; i < nc; ++i)
         if (active[i])
           {
-            residual = std::max(residual, std::abs(Nx(i) + q(i)));
+            double Nx_i = on_walls[i];
+            for (RowMajorMatrix::InnerIterator it(S, i); it; ++it)
+              Nx_i += it.value() * x(it.col());
+            residual = std::max(residual, std::abs(Nx_i + q(i)));
             size     = std::max(size, std::abs(q(i)));
           }
       return residual <= 1e-9 * size;

@@ -97,10 +97,19 @@ namespace softgrain
       double
       error_of(const Eigen::VectorXd &x) const
       {
-        const Eigen::VectorXd r   = x.cwiseMax(0.0);
-        const Eigen::VectorXd un  = sets.apply_N(r) + q;
-        const Eigen::VectorXd ut  = T * r + q_tangential;
-        const double          sum = r.cwiseMin(un).squaredNorm();
+        const Eigen::VectorXd r = x.cwiseMax(0.0);
+        return error_of(r, sets.apply_N(r) + q);
+      }
+      /// the same, with @p un_x = N x + q known: where x >= 0 it is not computed again
+      double
+      error_of(const Eigen::VectorXd &x, const Eigen::VectorXd &un_x) const
+      {
+        if (x.size() > 0 && x.minCoeff() < 0)
+          return error_of(x);
+        const Eigen::VectorXd &r   = x;
+        const Eigen::VectorXd &un  = un_x;
+        const Eigen::VectorXd  ut  = T * r + q_tangential;
+        const double           sum = r.cwiseMin(un).squaredNorm();
         const double q_norm = problem.q_scale >= 0 ? problem.q_scale : problem.q.norm();
         const double scale =
             std::max({r.norm(), std::sqrt(un.squaredNorm() + ut.squaredNorm()), q_norm});
@@ -209,7 +218,7 @@ namespace softgrain
           // an iterate within the tolerance ends it even where the next set would
           // differ: at a degenerate contact (r_n = u_n = 0 in the solution) round-off in
           // r_n and u_n flips the contact in and out of the set for ever
-          const double error = N.error_of(rn);
+          const double error = N.error_of(rn, un);
           outcome.error      = error;
           if (error <= tolerance)
             {
@@ -284,7 +293,7 @@ namespace softgrain
             }
           rn = z;
           un = N.velocity(rn);
-          if (N.error_of(rn) <= tolerance)
+          if (N.error_of(rn, un) <= tolerance)
             return true;
           // a pass that only dropped again what it had added (several contacts at once
           // can each be useless): add the fastest approaching one alone, which lowers
@@ -376,7 +385,7 @@ namespace softgrain
           if (!set_answer(x))
             break;
           un                 = N.velocity(x);
-          const double error = N.error_of(x);
+          const double error = N.error_of(x, un);
           keep_best(x, error);
           if (best_error <= target)
             break;
@@ -401,13 +410,15 @@ namespace softgrain
                        ++j)
                     {
                       ++result.conjugate_gradient_steps;
-                      Np               = on_set(N.sets.apply_N(p));
-                      const double pNp = p.dot(Np);
+                      const Eigen::VectorXd Np_all = N.sets.apply_N(p);
+                      Np                           = on_set(Np_all);
+                      const double pNp             = p.dot(Np);
                       if (!(pNp > 0))
                         break;
                       x += (rz / pNp) * p;
+                      un += (rz / pNp) * Np_all;
                       residual -= (rz / pNp) * Np;
-                      keep_best(x, N.error_of(x));
+                      keep_best(x, N.error_of(x, un));
                       if (best_error <= target || x.minCoeff() < 0)
                         break;
                       precondition      = solve_shifted(residual, z);
@@ -417,7 +428,7 @@ namespace softgrain
                     }
                   if (best_error <= target)
                     break;
-                  un = N.velocity(x);
+                  // un = N x + q: kept along with x above
                 }
             }
           std::vector<char> next = N.loaded_set(x, un);

@@ -63,9 +63,8 @@ namespace softgrain
   ContactCondensation::build_pattern()
   {
     // The pattern of W is fixed within the step. The body blocks are summed into it in
-    // place, in the order (body, term, term) in which setFromTriplets() would sum the
-    // same entries (the same bits), without ~(terms per body)^2 x 4 triplets per
-    // Newton iteration (5.8 million at N_p = 256 and P/E = 0.5).
+    // place, without ~(terms per body)^2 x 4 triplets per Newton iteration (5.8
+    // million at N_p = 256 and P/E = 0.5).
     const unsigned int                     n_b = entries.size();
     const unsigned int                     nc  = candidates.size();
     std::vector<std::vector<unsigned int>> contact_columns(nc);
@@ -129,33 +128,69 @@ namespace softgrain
                                        const BodyIterate   &body,
                                        std::vector<double> &W_values) const
   {
-    const std::size_t   n_local  = body_contacts[b].size();
-    const unsigned int *position = block_position[b].data();
-    for (std::size_t ea = 0; ea < entries[b].size(); ++ea)
+    // W_ab = sum over a's terms k and b's terms l of c_k c_l F_k^T C(node_k, node_l)
+    // F_l, in two passes: first V(s, b) = sum_l c_l C(node s, node_l) F_l for every
+    // slot s and local contact b, then the rows from V. Each term then meets each
+    // slot once and each contact once, not each other term: (terms x slots +
+    // terms x contacts) instead of terms^2 (points to curve has three terms per
+    // contact and side, so ~5x fewer operations than the direct double sum).
+    const std::size_t n_local = body_contacts[b].size();
+    const std::size_t n_slots = nodes[b].size();
+    const auto       &list    = entries[b];
+    const std::size_t n_e     = list.size();
+    if (n_e == 0)
+      return;
+    // per entry: its slot, and c_k times its two directions (n, t)
+    std::vector<unsigned int> slot_of(n_e);
+    std::vector<Tensor<1, 2>> scaled_n(n_e), scaled_t(n_e);
+    for (std::size_t e = 0; e < n_e; ++e)
       {
-        const auto [ca, ka]              = entries[b][ea];
-        const ContactCandidate &A        = candidates[ca];
-        const auto [na, ta]              = A.term_directions(ka);
-        const auto         &dof          = (*body.boundary)[A.terms[ka].node].dofs;
-        const unsigned int *row_position = position + entry_local[b][ea] * n_local;
-        double             *row_n        = W_values.data() + W_outer[2 * ca];
-        double             *row_t        = W_values.data() + W_outer[2 * ca + 1];
-        for (std::size_t eb = 0; eb < entries[b].size(); ++eb)
+        const auto [c, k]         = list[e];
+        const ContactCandidate &A = candidates[c];
+        const auto [n, t]         = A.term_directions(k);
+        slot_of[e]                = slots[b][A.terms[k].node];
+        scaled_n[e]               = A.terms[k].coefficient * n;
+        scaled_t[e]               = A.terms[k].coefficient * t;
+      }
+    // V(s, l): 2 x 2, component i of slot s's displacement under the unit impulses
+    // of contact l along n (column 0) and t (column 1)
+    std::vector<double>    V(n_slots * n_local * 4, 0.0);
+    const Eigen::MatrixXd &C = *body.columns;
+    for (std::size_t s = 0; s < n_slots; ++s)
+      {
+        const auto &dof = (*body.boundary)[nodes[b][s]].dofs;
+        double     *Vs  = V.data() + s * n_local * 4;
+        for (std::size_t e = 0; e < n_e; ++e)
           {
-            const auto [cb, kb]       = entries[b][eb];
-            const ContactCandidate &B = candidates[cb];
-            const auto [nb, tb]       = B.term_directions(kb);
-            const unsigned int s      = slots[b][B.terms[kb].node];
-            Tensor<2, 2>       C;
-            for (unsigned int i = 0; i < 2; ++i)
-              for (unsigned int j = 0; j < 2; ++j)
-                C[i][j] = (*body.columns)(dof[i], 2 * s + j);
-            C *= A.terms[ka].coefficient * B.terms[kb].coefficient;
-            const unsigned int at = 2 * row_position[entry_local[b][eb]];
-            row_n[at] += na * (C * nb);
-            row_n[at + 1] += na * (C * tb);
-            row_t[at] += ta * (C * nb);
-            row_t[at + 1] += ta * (C * tb);
+            const unsigned int  col = 2 * slot_of[e];
+            const double        c00 = C(dof[0], col), c01 = C(dof[0], col + 1);
+            const double        c10 = C(dof[1], col), c11 = C(dof[1], col + 1);
+            const Tensor<1, 2> &n = scaled_n[e], &t = scaled_t[e];
+            double             *v = Vs + entry_local[b][e] * 4;
+            v[0] += c00 * n[0] + c01 * n[1];
+            v[1] += c00 * t[0] + c01 * t[1];
+            v[2] += c10 * n[0] + c11 * n[1];
+            v[3] += c10 * t[0] + c11 * t[1];
+          }
+      }
+    const unsigned int *position = block_position[b].data();
+    for (std::size_t e = 0; e < n_e; ++e)
+      {
+        const unsigned int  ca           = list[e].first;
+        const unsigned int  la           = entry_local[b][e];
+        const unsigned int *row_position = position + la * n_local;
+        const Tensor<1, 2> &n = scaled_n[e], &t = scaled_t[e];
+        const double       *Vs    = V.data() + slot_of[e] * n_local * 4;
+        double             *row_n = W_values.data() + W_outer[2 * ca];
+        double             *row_t = W_values.data() + W_outer[2 * ca + 1];
+        for (std::size_t lb = 0; lb < n_local; ++lb)
+          {
+            const double      *v  = Vs + lb * 4;
+            const unsigned int at = 2 * row_position[lb];
+            row_n[at] += n[0] * v[0] + n[1] * v[2];
+            row_n[at + 1] += n[0] * v[1] + n[1] * v[3];
+            row_t[at] += t[0] * v[0] + t[1] * v[2];
+            row_t[at + 1] += t[0] * v[1] + t[1] * v[3];
           }
       }
   }
