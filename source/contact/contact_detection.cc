@@ -58,21 +58,19 @@ namespace softgrain
       return c;
     }
 
-    /// Whether a smooth gap dips between two samples: g(t) on [0, 1], whose values
+    /// How far a smooth gap dips between two samples: g(t) on [0, 1], whose values
     /// at the ends are @p ga and @p gb, from @p gap(t) = (g(t), what goes with it).
     /// The parabola through g(0), g(1/2), g(1) gives a first guess of the lowest
-    /// point, the parabola through the lowest point and its neighbours a second. True
-    /// if g goes below min(ga, gb) - @p depth there; @p middle gets the point
-    /// t = 1/2, where the row goes: a fixed point of the face. (A row at the lowest
-    /// point itself chased it from step to step: the pressed lens moved, and steps
-    /// rocked.)
-    template <typename Gap, typename Value>
-    bool
+    /// point, the parabola through the lowest point and its neighbours a second
+    /// (skipped once a point lies @p depth below min(ga, gb)). Returns the lowest
+    /// value met; @p lowest gets where it is.
+    template <typename Gap>
+    double
     interval_dip(const Gap   &gap,
                  const double ga,
                  const double gb,
                  const double depth,
-                 Value       &middle)
+                 double      &lowest)
     {
       // the vertex of the parabola through three points, or -1
       const auto vertex = [](const double t0,
@@ -88,27 +86,74 @@ namespace softgrain
         const double t = t1 - 0.5 * ((t1 - t0) * p - (t1 - t2) * q) / denominator;
         return t > 0 && t < 1 ? t : -1.0;
       };
-      auto mid          = gap(0.5);
-      middle            = mid.second;
-      const double low  = std::min(ga, gb);
-      double       best = mid.first;
+      const double low   = std::min(ga, gb);
+      const double g_mid = gap(0.5).first;
+      double       best  = g_mid;
+      lowest             = 0.5;
+      const auto keep    = [&](const double t, const double g) {
+        if (g < best)
+          {
+            best   = g;
+            lowest = t;
+          }
+      };
       // a gap that is not convex between the samples does not dip below both
-      const double t1 = vertex(0, ga, 0.5, mid.first, 1, gb);
-      if (t1 > 0 && ga + gb - 2 * mid.first > 0 && best >= low - depth)
+      const double t1 = vertex(0, ga, 0.5, g_mid, 1, gb);
+      if (t1 > 0 && ga + gb - 2 * g_mid > 0 && best >= low - depth)
         {
           const double g1 = gap(t1).first;
-          best            = std::min(best, g1);
+          keep(t1, g1);
           // the parabola through the lowest of the four points and its neighbours
-          const double ts[4] = {0, std::min(t1, 0.5), std::max(t1, 0.5), 1};
-          const double gs[4] = {
-              ga, t1 < 0.5 ? g1 : mid.first, t1 < 0.5 ? mid.first : g1, gb};
+          const double ts[4]   = {0, std::min(t1, 0.5), std::max(t1, 0.5), 1};
+          const double gs[4]   = {ga, t1 < 0.5 ? g1 : g_mid, t1 < 0.5 ? g_mid : g1, gb};
           const unsigned int m = gs[1] <= gs[2] ? 1 : 2;
           const double       t2 =
               vertex(ts[m - 1], gs[m - 1], ts[m], gs[m], ts[m + 1], gs[m + 1]);
           if (t2 > 0 && best >= low - depth)
-            best = std::min(best, gap(t2).first);
+            keep(t2, gap(t2).first);
         }
-      return best < low - depth;
+      return best;
+    }
+
+    /// The row of a dip at @p lowest (in [0, 1] between two samples): the nearest of
+    /// the fixed points r / (rows + 1), r = 1 ... rows, of the interval. A row at the
+    /// lowest point itself chased it from step to step (the pressed lens moved, and
+    /// steps rocked); one row at the middle missed a lens that sat near one sample (9
+    /// disks, 5 points per face: a corner of one body 4e-3 d inside the next, the
+    /// middle 3e-3 d outside).
+    unsigned int
+    dip_row(const double lowest)
+    {
+      const unsigned int n = ContactDetection::dip_rows_per_interval;
+      const long         r = std::lround(lowest * (n + 1));
+      return static_cast<unsigned int>(std::clamp<long>(r, 1, n)) - 1;
+    }
+    double
+    dip_row_position(const unsigned int row)
+    {
+      return (row + 1.0) / (ContactDetection::dip_rows_per_interval + 1);
+    }
+
+    /// Calls @p add_row(r) for the rows of an interval whose gap dips @p dip below
+    /// the lower sample (at @p lowest): the row nearest the lowest point where the dip
+    /// is deeper than @p depth; a row that carried force in the last step (@p kept)
+    /// while its interval dips at all, down to @p depth above the lower sample
+    /// (without this margin a row that closed its dip went, and came back with it:
+    /// steps rocked); the @p must rows always.
+    template <typename AddRow>
+    void
+    for_each_dip_row(const double  dip,
+                     const double  depth,
+                     const double  lowest,
+                     const bool   *must,
+                     const bool   *kept,
+                     const AddRow &add_row)
+    {
+      const unsigned int n      = ContactDetection::dip_rows_per_interval;
+      const unsigned int chosen = dip < -depth ? dip_row(lowest) : n;
+      for (unsigned int r = 0; r < n; ++r)
+        if (r == chosen || must[r] || (kept[r] && dip < depth))
+          add_row(r);
     }
 
   } // namespace
@@ -118,17 +163,6 @@ namespace softgrain
   {
     // a dip shallower than half the penetration a step may end with needs no row
     return 0.5 * settings.maximum_penetration;
-  }
-
-  double
-  ContactDetection::dip_threshold(const bool must, const bool held) const
-  {
-    // a row that was active in the last step stays until its point is dip_depth()
-    // above the lower sample: without this margin a row that closed its dip went, and
-    // came back with the dip (steps rocked)
-    return must   ? -std::numeric_limits<double>::infinity()
-           : held ? -dip_depth()
-                  : dip_depth();
   }
 
   double
@@ -556,25 +590,44 @@ namespace softgrain
         for (unsigned int w = 0; w < walls.size(); ++w)
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              const unsigned int point = n_samples + f * n_q + q;
-              const int          wall  = static_cast<int>(w);
-              const bool         must  = forced.count({b, point, wall}) > 0;
-              const double       ga    = walls[w].gap(samples[q].p),
-                           gb          = walls[w].gap(samples[q + 1].p);
-              if (!must && std::min(ga, gb) >= wall_reach[w] + dip_depth())
+              const unsigned int first =
+                  n_samples + (f * n_q + q) * dip_rows_per_interval;
+              const int wall = static_cast<int>(w);
+              bool      must[dip_rows_per_interval], kept[dip_rows_per_interval];
+              bool      any_must = false;
+              for (unsigned int r = 0; r < dip_rows_per_interval; ++r)
+                {
+                  must[r] = forced.count({b, first + r, wall}) > 0;
+                  kept[r] = held.count({b, first + r, wall}) > 0;
+                  any_must |= must[r];
+                }
+              const double ga = walls[w].gap(samples[q].p),
+                           gb = walls[w].gap(samples[q + 1].p);
+              if (!any_must && std::min(ga, gb) >= wall_reach[w] + dip_depth())
                 continue;
               const double xa = samples[q].xi, xb = samples[q + 1].xi;
-              FacePoint    middle;
-              if (interval_dip(
-                      [&](const double t) {
-                        FacePoint fp = at(f, xa + t * (xb - xa));
-                        return std::make_pair(walls[w].gap(fp.p), fp);
-                      },
-                      ga,
-                      gb,
-                      dip_threshold(must, held.count({b, point, wall}) > 0),
-                      middle))
-                add(f, middle, point, w, must);
+              double       lowest = 0.5;
+              const double best   = interval_dip(
+                  [&](const double t) {
+                    FacePoint fp = at(f, xa + t * (xb - xa));
+                    return std::make_pair(walls[w].gap(fp.p), fp);
+                  },
+                  ga,
+                  gb,
+                  dip_depth(),
+                  lowest);
+              for_each_dip_row(best - std::min(ga, gb),
+                               dip_depth(),
+                               lowest,
+                               must,
+                               kept,
+                               [&](const unsigned int r) {
+                                 add(f,
+                                     at(f, xa + dip_row_position(r) * (xb - xa)),
+                                     first + r,
+                                     w,
+                                     must[r]);
+                               });
             }
       }
   }
@@ -721,27 +774,38 @@ namespace softgrain
           continue;
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const unsigned int point = n_samples + f * n_q + q;
-            const bool   must = any_forced && forced.count({i, point, antagonist}) > 0;
+            const unsigned int first = n_samples + (f * n_q + q) * dip_rows_per_interval;
+            bool               must[dip_rows_per_interval], kept[dip_rows_per_interval];
+            bool               any_must = false;
+            for (unsigned int r = 0; r < dip_rows_per_interval; ++r)
+              {
+                must[r] = any_forced && forced.count({i, first + r, antagonist}) > 0;
+                kept[r] = held.count({i, first + r, antagonist}) > 0;
+                any_must |= must[r];
+              }
             const double ga = samples[q].gap, gb = samples[q + 1].gap;
             // between two points that face the master, neither too deep nor too far
             if (!(samples[q].facing && samples[q + 1].facing) ||
                 std::max(ga, gb) >= trusted || std::min(ga, gb) <= -trusted)
               continue;
-            if (!must && std::min(ga, gb) >= reach + dip_depth())
+            if (!any_must && std::min(ga, gb) >= reach + dip_depth())
               continue;
             const double xa = samples[q].xi, xb = samples[q + 1].xi;
-            CurvePoint   middle;
-            if (interval_dip(
-                    [&](const double t) {
-                      CurvePoint cp = at(f, xa + t * (xb - xa));
-                      return std::make_pair(cp.gap, cp);
-                    },
-                    ga,
-                    gb,
-                    dip_threshold(must, held.count({i, point, antagonist}) > 0),
-                    middle))
-              add(f, middle, point, must);
+            const auto   gap_at = [&](const double t) {
+              const CurvePoint cp = at(f, xa + t * (xb - xa));
+              return std::make_pair(cp.gap, cp);
+            };
+            double       lowest = 0.5;
+            const double best   = interval_dip(gap_at, ga, gb, dip_depth(), lowest);
+            for_each_dip_row(
+                best - std::min(ga, gb),
+                dip_depth(),
+                lowest,
+                must,
+                kept,
+                [&](const unsigned int r) {
+                  add(f, at(f, xa + dip_row_position(r) * (xb - xa)), first + r, must[r]);
+                });
           }
       }
   }

@@ -42,12 +42,13 @@ namespace softgrain
         "Midpoint rows",
         "true",
         Patterns::Bool(),
-        "Points to curve: a row at the middle of two neighbouring sample points of a "
-        "face where the gap between them dips more than half of Time "
-        "integration/Maximum penetration below both (two convex curves pressed "
-        "together between the samples: a lens whose ends the samples hold). It stays "
-        "while it carries force and its point is no more than that above the lower "
-        "sample.");
+        "Points to curve: where the gap between two neighbouring sample points of a "
+        "face dips more than half of Time integration/Maximum penetration below both "
+        "(two curves pressed together between the samples: a lens whose ends the "
+        "samples hold), a row at the fixed point (a quarter, the middle or three "
+        "quarters of the interval) nearest its lowest point. A row stays while it "
+        "carries force and the interval's lowest point is no more than that above the "
+        "lower sample.");
     prm.leave_subsection();
   }
 

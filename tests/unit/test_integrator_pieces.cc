@@ -568,7 +568,13 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
 {
   const double       delta = 0.01, pi = std::acos(-1.0);
   const unsigned int n_faces = 8, n_q = 4, n_samples = n_faces * n_q;
-  const auto         disk = [&](const Point<2> &centre, const double start) {
+  // the dip row r (0: a quarter, 1: the middle, 2: three quarters) of the interval
+  // from sample q of face f
+  const auto dip_row =
+      [&](const unsigned int f, const unsigned int q, const unsigned int r) {
+        return n_samples + (f * n_q + q) * ContactDetection::dip_rows_per_interval + r;
+      };
+  const auto disk = [&](const Point<2> &centre, const double start) {
     std::vector<Point<2>> x;
     for (unsigned int a = 0; a < 2 * n_faces; ++a)
       {
@@ -620,7 +626,7 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
     {
       const bool         on_left = c->contact.body == 0;
       const unsigned int f       = on_left ? 0 : 3;
-      EXPECT_EQ(c->contact.node, n_samples + f * n_q + 1);
+      EXPECT_EQ(c->contact.node, dip_row(f, 1, 1));
       EXPECT_EQ(c->contact.other, on_left ? 1u : 0u);
       EXPECT_NEAR(c->gap0, -delta, 1.5e-3);
       // the row's point: sum_b N_b(xi_mid) x_b of the slave face
@@ -643,10 +649,10 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
   }();
   EXPECT_EQ(tolerant.detect(bodies, {}, {}, 0.1).size(), without.size());
   const auto held =
-      tolerant.detect(bodies, {}, {}, 0.1, {}, nullptr, {{0, n_samples + 1, -2}});
+      tolerant.detect(bodies, {}, {}, 0.1, {}, nullptr, {{0, dip_row(0, 1, 1), -2}});
   ASSERT_EQ(held.size(), without.size() + 1);
-  EXPECT_NE(find_candidate(held, 0, n_samples + 1, -1, 3), nullptr);
-  EXPECT_EQ(find_candidate(held, 0, n_samples + 1, -1, 3)->contact.other, 1u);
+  EXPECT_NE(find_candidate(held, 0, dip_row(0, 1, 1), -1, 3), nullptr);
+  EXPECT_EQ(find_candidate(held, 0, dip_row(0, 1, 1), -1, 3)->contact.other, 1u);
 
   // against the wall y = -1 (normal +y): the disk centred at (0, -0.005), turned so
   // that its lowest point is a third into face 5; the samples' gaps +0.003
@@ -662,11 +668,46 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
   const auto on_wall = ContactDetection(settings(true)).detect(one, floor, {0.0}, 0.1);
   EXPECT_GT(lowest_gap(on_wall_without), 0.002);
   ASSERT_EQ(on_wall.size(), on_wall_without.size() + 1);
-  const ContactCandidate *row = find_candidate(on_wall, 0, n_samples + 5 * n_q + 1, 0);
+  const ContactCandidate *row = find_candidate(on_wall, 0, dip_row(5, 1, 1), 0);
   ASSERT_NE(row, nullptr);
   // the middle of the interval, by the wall's exact gap of that point
   EXPECT_NEAR(row->gap0, low_curve.point(5, xi_mid, low)[1] + 1, 1e-14);
   EXPECT_NEAR(row->gap0, -into, 1.5e-3);
+
+  // a narrow lens near one end of the interval (0.002 deep, at xi = 0.43 of both
+  // faces, the interval [0.17, 0.5]): the samples at both ends are outside, and so is
+  // the middle (+3.5e-3); the row goes at three quarters of the interval, inside
+  const double          narrow = 0.002, xi_low = 0.43;
+  std::vector<Point<2>> left_2  = disk(Point<2>(0, 0), -xi_low * face_angle),
+                        right_2 = disk(Point<2>(2 - narrow, 0),
+                                       pi - xi_low * face_angle - 3 * face_angle);
+  const BoundaryCurve left_2_curve(2, left_2, vertices),
+      right_2_curve(2, right_2, vertices);
+  std::vector<BoundaryKinematics> pair = {at_rest(left_2), at_rest(right_2)};
+  pair[0].curve                        = &left_2_curve;
+  pair[1].curve                        = &right_2_curve;
+  const auto narrow_without = ContactDetection(settings(false)).detect(pair, {}, {}, 0.1);
+  const auto narrow_with    = ContactDetection(settings(true)).detect(pair, {}, {}, 0.1);
+  EXPECT_GT(lowest_gap(narrow_without), 5e-4);
+  const double xi_a = 0.5 * (1 - std::sqrt(3.0 / 7)), xi_b = 0.5;
+  for (const unsigned int b : {0u, 1u})
+    {
+      // the slave's face and the master's
+      const unsigned int      f = b == 0 ? 0 : 3, g = b == 0 ? 3 : 0;
+      const ContactCandidate *c = find_candidate(narrow_with, b, dip_row(f, 1, 2), -1, g);
+      ASSERT_NE(c, nullptr);
+      EXPECT_EQ(find_candidate(narrow_with, b, dip_row(f, 1, 1), -1, g), nullptr);
+      EXPECT_LT(c->gap0, -0.7 * narrow);
+      const BoundaryCurve         &curve = b == 0 ? left_2_curve : right_2_curve;
+      const std::vector<Point<2>> &x     = b == 0 ? left_2 : right_2;
+      const Point<2> expected            = curve.point(f, xi_a + 0.75 * (xi_b - xi_a), x);
+      Point<2>       point;
+      for (unsigned int k = 0; k < c->n_terms; ++k)
+        if (c->terms[k].body == b)
+          point += c->terms[k].coefficient * x[c->terms[k].node];
+      EXPECT_LT(point.distance(expected), 1e-14);
+    }
+  EXPECT_LT(lowest_gap(narrow_with), -0.7 * narrow);
 }
 
 // ========================================================================= warm start

@@ -51,6 +51,11 @@ namespace softgrain
     /// A pressure wall whose contacts carried less than this fraction of its applied
     /// force in the last step is in free flight: its reach grows by h^2 P L / m.
     static constexpr double held_wall_fraction = 0.5;
+    /// Points to curve: the fixed points between two samples at which a dip can take
+    /// a row (r / 4 of the interval, r = 1, 2, 3). Sample q of face f is row
+    /// f n_q + q; the dip rows of its interval follow all samples, from
+    /// n_faces n_q + (f n_q + q) dip_rows_per_interval on.
+    static constexpr unsigned int dip_rows_per_interval = 3;
 
     explicit ContactDetection(const Settings &settings);
 
@@ -94,10 +99,6 @@ namespace softgrain
     /// takes a midpoint row [m]
     double
     dip_depth() const;
-    /// the depth a dip needs for its midpoint row: any if the row is @p must (forced),
-    /// -dip_depth() if it is @p held (carried force in the last step), else dip_depth()
-    double
-    dip_threshold(bool must, bool held) const;
 
     /// What the pair searches of one detection share: the bodies, the step, the
     /// reach of the broad phase, the forced pairs, and where the results go.
