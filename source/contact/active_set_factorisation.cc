@@ -70,6 +70,14 @@ namespace softgrain
     apply_N(const Eigen::VectorXd &x) const
     {
       Eigen::VectorXd y = S * x;
+      add_wall_terms(x, y);
+      return y;
+    }
+
+    /// y += U C U^T x (the walls' rank-one terms)
+    void
+    add_wall_terms(const Eigen::VectorXd &x, Eigen::VectorXd &y) const
+    {
       for (const auto *term : walls)
         {
           double sum = 0;
@@ -78,7 +86,6 @@ namespace softgrain
           for (const unsigned int i : term->contacts)
             y(i) += term->coefficient * sum;
         }
-      return y;
     }
 
     unsigned int factorisations = 0; ///< of S_BB (or N_AA where S_AA is singular)
@@ -335,19 +342,13 @@ namespace softgrain
       // the capacitance system can be ill-conditioned where the factor is not: the
       // residual on A decides, and a new base is the remedy
       // (on A's rows only: a third of the candidates at the dense levels)
-      std::vector<double> wall_sum(walls.size(), 0.0);
-      for (std::size_t w = 0; w < walls.size(); ++w)
-        for (const unsigned int i : walls[w]->contacts)
-          wall_sum[w] += x(i);
-      std::vector<double> on_walls(nc, 0.0);
-      for (std::size_t w = 0; w < walls.size(); ++w)
-        for (const unsigned int i : walls[w]->contacts)
-          on_walls[i] += walls[w]->coefficient * wall_sum[w];
+      Eigen::VectorXd on_walls = Eigen::VectorXd::Zero(nc);
+      add_wall_terms(x, on_walls);
       double residual = 0, size = 0;
       for (unsigned int i = 0; i < nc; ++i)
         if (active[i])
           {
-            double Nx_i = on_walls[i];
+            double Nx_i = on_walls(i);
             for (RowMajorMatrix::InnerIterator it(S, i); it; ++it)
               Nx_i += it.value() * x(it.col());
             residual = std::max(residual, std::abs(Nx_i + q(i)));

@@ -774,20 +774,20 @@ namespace softgrain
           continue;
         for (unsigned int q = 0; q < n_q; ++q)
           {
+            const double ga = samples[q].gap, gb = samples[q + 1].gap;
+            // between two points that face the master, neither too deep nor too far
+            if (!(samples[q].facing && samples[q + 1].facing) ||
+                std::max(ga, gb) >= trusted || std::min(ga, gb) <= -trusted)
+              continue;
             const unsigned int first = n_samples + (f * n_q + q) * dip_rows_per_interval;
             bool               must[dip_rows_per_interval], kept[dip_rows_per_interval];
             bool               any_must = false;
             for (unsigned int r = 0; r < dip_rows_per_interval; ++r)
               {
                 must[r] = any_forced && forced.count({i, first + r, antagonist}) > 0;
-                kept[r] = held.count({i, first + r, antagonist}) > 0;
+                kept[r] = !held.empty() && held.count({i, first + r, antagonist}) > 0;
                 any_must |= must[r];
               }
-            const double ga = samples[q].gap, gb = samples[q + 1].gap;
-            // between two points that face the master, neither too deep nor too far
-            if (!(samples[q].facing && samples[q + 1].facing) ||
-                std::max(ga, gb) >= trusted || std::min(ga, gb) <= -trusted)
-              continue;
             if (!any_must && std::min(ga, gb) >= reach + dip_depth())
               continue;
             const double xa = samples[q].xi, xb = samples[q + 1].xi;
