@@ -2,6 +2,45 @@
 
 namespace softgrain
 {
+  ContactCandidate
+  ContactCandidate::against_wall(const unsigned int  body,
+                                 const unsigned int  point,
+                                 const unsigned int  wall,
+                                 const Tensor<1, 2> &normal,
+                                 const double        mu,
+                                 const double        gap0)
+  {
+    ContactCandidate c;
+    c.contact.body   = body;
+    c.contact.node   = point;
+    c.contact.wall   = wall;
+    c.contact.normal = normal;
+    c.gap0           = gap0;
+    c.mu             = mu;
+    return c;
+  }
+
+  ContactCandidate
+  ContactCandidate::against_body(const unsigned int  body,
+                                 const unsigned int  point,
+                                 const unsigned int  other,
+                                 const unsigned int  segment,
+                                 const double        xi,
+                                 const Tensor<1, 2> &normal,
+                                 const double        mu)
+  {
+    ContactCandidate c;
+    c.contact.body    = body;
+    c.contact.node    = point;
+    c.contact.wall    = -1;
+    c.contact.other   = other;
+    c.contact.segment = segment;
+    c.contact.xi      = xi;
+    c.contact.normal  = normal;
+    c.mu              = mu;
+    return c;
+  }
+
   ContactKey
   contact_key(const Contact &c)
   {

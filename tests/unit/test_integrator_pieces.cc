@@ -570,10 +570,11 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
   const unsigned int n_faces = 8, n_q = 4, n_samples = n_faces * n_q;
   // the dip row r (0: a quarter, 1: the middle, 2: three quarters) of the interval
   // from sample q of face f
-  const auto dip_row =
-      [&](const unsigned int f, const unsigned int q, const unsigned int r) {
-        return n_samples + (f * n_q + q) * ContactDetection::dip_rows_per_interval + r;
-      };
+  const auto dip_row = [&](const unsigned int f,
+                           const unsigned int q,
+                           const unsigned int r) {
+    return n_samples + (f * n_q + q) * PointsToCurveDetection::dip_rows_per_interval + r;
+  };
   const auto disk = [&](const Point<2> &centre, const double start) {
     std::vector<Point<2>> x;
     for (unsigned int a = 0; a < 2 * n_faces; ++a)

@@ -112,6 +112,28 @@ namespace softgrain
       return {yn, yt};
     }
 
+    /// a row of boundary point @p point of body @p body against wall @p wall (its
+    /// outward @p normal and Coulomb coefficient @p mu), with the gap offset @p gap0,
+    /// without its terms
+    static ContactCandidate
+    against_wall(unsigned int        body,
+                 unsigned int        point,
+                 unsigned int        wall,
+                 const Tensor<1, 2> &normal,
+                 double              mu,
+                 double              gap0);
+    /// a row of boundary point @p point of body @p body against body @p other, at
+    /// @p xi on its segment or face @p segment with the normal @p normal, without its
+    /// terms
+    static ContactCandidate
+    against_body(unsigned int        body,
+                 unsigned int        point,
+                 unsigned int        other,
+                 unsigned int        segment,
+                 double              xi,
+                 const Tensor<1, 2> &normal,
+                 double              mu);
+
     /// the directions (normal, tangent) of term @p k
     std::pair<Tensor<1, 2>, Tensor<1, 2>>
     term_directions(const unsigned int k) const

@@ -2,31 +2,25 @@
 
 #include <softgrain/contact/body_contact.h>
 #include <softgrain/contact/boundary_curve.h>
+#include <softgrain/contact/boundary_kinematics.h>
 #include <softgrain/contact/contact_candidate.h>
 #include <softgrain/contact/contact_discretisation.h>
+#include <softgrain/contact/points_to_curve_detection.h>
 #include <softgrain/contact/rigid_wall.h>
 
 #include <deal.II/base/bounding_box.h>
 
 #include <limits>
+#include <optional>
 #include <set>
 #include <vector>
 
 namespace softgrain
 {
-  /// Where the boundary nodes of one body are and how fast they move (the detection's
-  /// view of a body: its boundary polygon, counter-clockwise).
-  struct BoundaryKinematics
-  {
-    std::vector<Point<2>>     position;
-    std::vector<Tensor<1, 2>> velocity;
-    /// its faces (for the mortar discretisation)
-    const BoundaryCurve *curve = nullptr;
-  };
-
   /// Finds the contact candidates of a step of length h: node-to-wall pairs, and
   /// node-to-segment pairs between bodies (broad phase on the polygons' boxes, then
-  /// the closest segment or Catmull-Rom span; both segments at a reflex vertex).
+  /// the closest segment or Catmull-Rom span; both segments at a reflex vertex), or
+  /// the mortar rows, or the points-to-curve rows (PointsToCurveDetection).
   /// A pair is a candidate if its gap is below the alert distance plus twice the
   /// distance its approach velocity covers in the step; a pressure wall that the last
   /// step's contacts did not hold widens its reach by its free flight.
@@ -51,11 +45,6 @@ namespace softgrain
     /// A pressure wall whose contacts carried less than this fraction of its applied
     /// force in the last step is in free flight: its reach grows by h^2 P L / m.
     static constexpr double held_wall_fraction = 0.5;
-    /// Points to curve: the fixed points between two samples at which a dip can take
-    /// a row (r / 4 of the interval, r = 1, 2, 3). Sample q of face f is row
-    /// f n_q + q; the dip rows of its interval follow all samples, from
-    /// n_faces n_q + (f n_q + q) dip_rows_per_interval on.
-    static constexpr unsigned int dip_rows_per_interval = 3;
 
     explicit ContactDetection(const Settings &settings);
 
@@ -95,22 +84,7 @@ namespace softgrain
     /// trusted_depth_fraction of the body size [m]
     double
     trusted_depth() const;
-    /// points to curve: the depth below both samples at which a dip between them
-    /// takes a midpoint row [m]
-    double
-    dip_depth() const;
 
-    /// What the pair searches of one detection share: the bodies, the step, the
-    /// reach of the broad phase, the forced pairs, and where the results go.
-    struct PairSearch
-    {
-      const std::vector<BoundaryKinematics> &bodies;
-      double                                 h, reach;
-      const std::set<NodeAntagonist>        &forced;
-      const std::set<NodeAntagonist>        &held;
-      double                                *too_deep;
-      std::vector<ContactCandidate>         &candidates;
-    };
     /// node to segment: the nodes of body @p i against the polygon of body @p j,
     /// whose box is @p box_j
     void
@@ -120,29 +94,12 @@ namespace softgrain
                         const dealii::BoundingBox<2> &box_j) const;
     /// mortar: the slave nodes of body @p i against the curve of body @p j
     void
-    add_mortar_candidates(const PairSearch             &search,
-                          unsigned int                  i,
-                          unsigned int                  j,
-                          const dealii::BoundingBox<2> &box_j) const;
-    /// points to curve: the sample points of body @p b against the walls
-    void
-    add_point_wall_candidates(const std::vector<BoundaryKinematics> &bodies,
-                              unsigned int                           b,
-                              const std::vector<RigidWall>          &walls,
-                              const std::vector<double>             &wall_reach,
-                              double                                 h,
-                              const std::set<NodeAntagonist>        &forced,
-                              const std::set<NodeAntagonist>        &held,
-                              std::vector<ContactCandidate>         &candidates) const;
-    /// points to curve: the sample points of body @p i against the curve of body @p j
-    void
-    add_point_candidates(const PairSearch             &search,
-                         unsigned int                  i,
-                         unsigned int                  j,
-                         const dealii::BoundingBox<2> &box_j) const;
-
+             add_mortar_candidates(const PairSearch             &search,
+                                   unsigned int                  i,
+                                   unsigned int                  j,
+                                   const dealii::BoundingBox<2> &box_j) const;
     Settings settings;
-    /// points to curve: the parameters xi_q of a face's sample points
-    std::vector<double> sample_xi;
+    /// with Method = points to curve
+    std::optional<PointsToCurveDetection> points_to_curve;
   };
 } // namespace softgrain

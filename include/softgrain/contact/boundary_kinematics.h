@@ -1,0 +1,32 @@
+#pragma once
+
+#include <softgrain/contact/boundary_curve.h>
+#include <softgrain/contact/contact_candidate.h>
+
+#include <set>
+#include <vector>
+
+namespace softgrain
+{
+  /// Where the boundary nodes of one body are and how fast they move (the detection's
+  /// view of a body: its boundary polygon, counter-clockwise).
+  struct BoundaryKinematics
+  {
+    std::vector<Point<2>>     position;
+    std::vector<Tensor<1, 2>> velocity;
+    /// its faces (for the mortar discretisation)
+    const BoundaryCurve *curve = nullptr;
+  };
+
+  /// What the pair searches of one detection share: the bodies, the step, the
+  /// reach of the broad phase, the forced pairs, and where the results go.
+  struct PairSearch
+  {
+    const std::vector<BoundaryKinematics> &bodies;
+    double                                 h, reach;
+    const std::set<NodeAntagonist>        &forced;
+    const std::set<NodeAntagonist>        &held;
+    double                                *too_deep;
+    std::vector<ContactCandidate>         &candidates;
+  };
+} // namespace softgrain
