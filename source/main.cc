@@ -8,6 +8,10 @@
 int
 main(int argc, char **argv)
 {
+  // MPI only where a scene is built: the parameter listing and the fc2d solver are
+  // serial, and OpenMPI's start-up would be most of their run time
+  if (!softgrain::command_builds_scene(argc, argv))
+    return softgrain::command_line(argc, argv, std::cout, std::cerr);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   return softgrain::command_line(argc, argv, std::cout, std::cerr);
 }

@@ -174,6 +174,16 @@ namespace softgrain
     }
   } // namespace
 
+  bool
+  command_builds_scene(const int argc, const char *const *argv)
+  {
+    if (argc < 2)
+      return false;
+    const char *first = argv[1];
+    return first[0] != '-' || std::strcmp(first, "--check") == 0 ||
+           std::strcmp(first, "--resume") == 0;
+  }
+
   int
   command_line(const int          argc,
                const char *const *argv,

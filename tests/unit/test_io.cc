@@ -1,3 +1,4 @@
+#include <softgrain/app/command_line.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/parameter_helpers.h>
 #include <softgrain/io/csv_table.h>
@@ -9,8 +10,26 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 using namespace softgrain;
+
+// main initialises MPI for the commands that build a scene only (a run, --check,
+// --resume); the parameter listing, the fc2d solver and the usage message go without it
+TEST(CommandLine, OnlyCommandsThatBuildAScene)
+{
+  const auto builds = [](std::vector<const char *> argv) {
+    argv.insert(argv.begin(), "softgrain");
+    return command_builds_scene(argv.size(), argv.data());
+  };
+  EXPECT_TRUE(builds({"prm/isotropic_compression.prm"}));
+  EXPECT_TRUE(builds({"--check", "prm/isotropic_compression.prm"}));
+  EXPECT_TRUE(builds({"--resume", "out/isotropic_compression"}));
+  EXPECT_FALSE(builds({"--print-parameters"}));
+  EXPECT_FALSE(builds({"--solve-fc2d", "problem.dat", "--tolerance", "1e-8"}));
+  EXPECT_FALSE(builds({}));
+  EXPECT_FALSE(builds({"--frobnicate"}));
+}
 
 TEST(CsvTable, HeaderAndRows)
 {
