@@ -4,7 +4,8 @@ set -euo pipefail
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
 packages=(cmake g++ make ccache libdeal.ii-dev libeigen3-dev libgtest-dev libbenchmark-dev
-          python3-numpy python3-matplotlib python3-scipy python3-siconos)
+          python3-numpy python3-matplotlib python3-scipy python3-siconos
+          libsiconos-numerics-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

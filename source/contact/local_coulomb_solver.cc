@@ -17,7 +17,10 @@ namespace softgrain
   }
 
   LocalContactSolution
-  solve_local_contact(const Eigen::Matrix2d &W, const Eigen::Vector2d &b, const double mu)
+  solve_local_contact(const Eigen::Matrix2d &W,
+                      const Eigen::Vector2d &b,
+                      const double           mu,
+                      const bool             with_residual)
   {
     // tolerance for the admissibility tests, relative to the problem's own scales
     const double scale_u = b.norm();
@@ -40,7 +43,7 @@ namespace softgrain
       {
         best.r        = Eigen::Vector2d::Zero();
         best.status   = ContactStatus::open;
-        best.residual = local_natural_map_residual(best.r, b, mu);
+        best.residual = with_residual ? local_natural_map_residual(best.r, b, mu) : 0.0;
         return best;
       }
     consider(Eigen::Vector2d::Zero(), ContactStatus::open);
@@ -53,9 +56,11 @@ namespace softgrain
                                 -(-W(1, 0) * b(0) + W(0, 0) * b(1)) / det);
         if (r(0) >= 0 && std::abs(r(1)) <= mu * r(0) * (1 + 1e-12))
           {
-            best.r        = r;
-            best.status   = ContactStatus::stick;
-            best.residual = local_natural_map_residual(r, Eigen::Vector2d::Zero(), mu);
+            best.r      = r;
+            best.status = ContactStatus::stick;
+            best.residual =
+                with_residual ? local_natural_map_residual(r, Eigen::Vector2d::Zero(), mu)
+                              : 0.0;
             return best;
           }
         consider(project_on_coulomb_cone(r, mu), ContactStatus::stick);
@@ -74,9 +79,10 @@ namespace softgrain
             s < 0 ? ContactStatus::slide_forward : ContactStatus::slide_backward;
         if (rn >= 0 && s * ut <= tol)
           {
-            best.r        = r;
-            best.status   = status;
-            best.residual = local_natural_map_residual(r, W * r + b, mu);
+            best.r      = r;
+            best.status = status;
+            best.residual =
+                with_residual ? local_natural_map_residual(r, W * r + b, mu) : 0.0;
             return best;
           }
         consider(r, status);

@@ -23,15 +23,43 @@ namespace softgrain
     if (r.size() != 2 * nc)
       r = Eigen::VectorXd::Zero(2 * nc);
 
-    // diagonal 2x2 blocks
+    // W as 2x2 blocks, row by row (block row i: the blocks (i, j) with their column j,
+    // the diagonal one apart): a sweep reads each block once with one index, instead
+    // of W's two scalar rows with an index per entry (1.6x Siconos' NSGS time per sweep
+    // on sparse blocks, issue 24)
     std::vector<Eigen::Matrix2d> diagonal(nc, Eigen::Matrix2d::Zero());
+    std::vector<int>             block_start(nc + 1, 0), block_column;
+    std::vector<Eigen::Matrix2d> blocks;
+    block_column.reserve(W.nonZeros() / 4 + nc);
+    blocks.reserve(W.nonZeros() / 4 + nc);
     for (unsigned int i = 0; i < nc; ++i)
-      for (unsigned int a = 0; a < 2; ++a)
-        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(W, 2 * i + a);
-             it;
-             ++it)
-          if (it.col() / 2 == i)
-            diagonal[i](a, it.col() % 2) = it.value();
+      {
+        // W's rows 2i and 2i + 1 share their block columns where the blocks are full;
+        // merge the two rows' sorted columns by block
+        using Iterator  = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
+        Iterator row[2] = {Iterator(W, 2 * i), Iterator(W, 2 * i + 1)};
+        for (;;)
+          {
+            int j = -1;
+            for (unsigned int a = 0; a < 2; ++a)
+              if (row[a] && (j < 0 || row[a].col() / 2 < j))
+                j = row[a].col() / 2;
+            if (j < 0)
+              break;
+            Eigen::Matrix2d block = Eigen::Matrix2d::Zero();
+            for (unsigned int a = 0; a < 2; ++a)
+              for (; row[a] && row[a].col() / 2 == j; ++row[a])
+                block(a, row[a].col() % 2) = row[a].value();
+            if (static_cast<unsigned int>(j) == i)
+              diagonal[i] = block;
+            else
+              {
+                block_column.push_back(j);
+                blocks.push_back(block);
+              }
+          }
+        block_start[i + 1] = blocks.size();
+      }
 
     // rank-one wall terms: contact i on term t sees c_t (sum of r_n on t)
     std::vector<int>    term_of(nc, -1);
@@ -61,18 +89,14 @@ namespace softgrain
           {
             // free velocity of contact i with the others' current impulses
             Eigen::Vector2d b = problem.q.segment<2>(2 * i);
-            for (unsigned int a = 0; a < 2; ++a)
-              for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(
-                       W, 2 * i + a);
-                   it;
-                   ++it)
-                b(a) += it.value() * r(it.col());
+            for (int k = block_start[i]; k < block_start[i + 1]; ++k)
+              b.noalias() += blocks[k] * r.segment<2>(2 * block_column[k]);
             const Eigen::Vector2d ri = r.segment<2>(2 * i);
             if (term_of[i] >= 0)
-              b(0) += problem.rank_one[term_of[i]].coefficient * term_sum[term_of[i]];
-            b -= diagonal[i] * ri;
+              b(0) += problem.rank_one[term_of[i]].coefficient *
+                      (term_sum[term_of[i]] - ri(0));
             const LocalContactSolution local =
-                solve_local_contact(diagonal[i], b, problem.mu(i));
+                solve_local_contact(diagonal[i], b, problem.mu(i), false);
             if (omega == 1.0)
               r.segment<2>(2 * i) = local.r;
             else
@@ -84,7 +108,19 @@ namespace softgrain
         result.iterations = sweep;
         if (sweep % settings.check_interval == 0 || sweep == settings.max_iterations)
           {
-            u            = problem.velocity(r);
+            // u = W r + q from the blocks (as problem.velocity(r), in the sweep's
+            // order of the sums)
+            for (unsigned int i = 0; i < nc; ++i)
+              {
+                Eigen::Vector2d ui = problem.q.segment<2>(2 * i);
+                ui.noalias() += diagonal[i] * r.segment<2>(2 * i);
+                for (int k = block_start[i]; k < block_start[i + 1]; ++k)
+                  ui.noalias() += blocks[k] * r.segment<2>(2 * block_column[k]);
+                if (term_of[i] >= 0)
+                  ui(0) += problem.rank_one[term_of[i]].coefficient *
+                           (term_sum[term_of[i]] - r(2 * i));
+                u.segment<2>(2 * i) = ui;
+              }
             result.error = natural_map_error(problem, r, u);
             if (result.error <= settings.tolerance)
               {

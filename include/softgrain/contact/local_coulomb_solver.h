@@ -25,9 +25,14 @@ namespace softgrain
   /// then tangent) under Signorini-Coulomb with coefficient mu: the four branches are
   /// tried in closed form and the admissible one returned. If round-off or an
   /// indefinite W leaves none admissible, the branch with the smallest local residual
-  /// is returned (its residual says so).
+  /// is returned (its residual says so). Without @p with_residual the residual of an
+  /// admissible branch is not computed (left 0): the NLGS does not read it, and it was
+  /// a third of a sweep's time.
   LocalContactSolution
-  solve_local_contact(const Eigen::Matrix2d &W, const Eigen::Vector2d &b, double mu);
+  solve_local_contact(const Eigen::Matrix2d &W,
+                      const Eigen::Vector2d &b,
+                      double                 mu,
+                      bool                   with_residual = true);
 
   /// |r - P_K(r - (u + mu |u_t| e_n))| for one contact.
   double
