@@ -25,8 +25,8 @@ namespace softgrain
 
     // W as 2x2 blocks, row by row (block row i: the blocks (i, j) with their column j,
     // the diagonal one apart): a sweep reads each block once with one index, instead
-    // of W's two scalar rows with an index per entry (1.6x Siconos' NSGS time per sweep
-    // on sparse blocks, issue 24)
+    // of W's two scalar rows with an index per entry (those took 1.6x the time per
+    // sweep of Siconos' NSGS on sparse blocks, the blocks 0.8x: doc/benchmarks.md)
     std::vector<Eigen::Matrix2d> diagonal(nc, Eigen::Matrix2d::Zero());
     std::vector<int>             block_start(nc + 1, 0), block_column;
     std::vector<Eigen::Matrix2d> blocks;
@@ -34,8 +34,8 @@ namespace softgrain
     blocks.reserve(W.nonZeros() / 4 + nc);
     for (unsigned int i = 0; i < nc; ++i)
       {
-        // W's rows 2i and 2i + 1 share their block columns where the blocks are full;
-        // merge the two rows' sorted columns by block
+        // merge W's rows 2i and 2i + 1 by block column (every entry lands in one
+        // block; should a row be unsorted, a block column comes twice and both count)
         using Iterator  = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
         Iterator row[2] = {Iterator(W, 2 * i), Iterator(W, 2 * i + 1)};
         for (;;)
@@ -51,7 +51,7 @@ namespace softgrain
               for (; row[a] && row[a].col() / 2 == j; ++row[a])
                 block(a, row[a].col() % 2) = row[a].value();
             if (static_cast<unsigned int>(j) == i)
-              diagonal[i] = block;
+              diagonal[i] += block;
             else
               {
                 block_column.push_back(j);

@@ -14,7 +14,7 @@ namespace softgrain
   {
     std::vector<Point<2>>     position;
     std::vector<Tensor<1, 2>> velocity;
-    /// its faces (for the mortar discretisation)
+    /// its faces (for mortar and points to curve)
     const BoundaryCurve *curve = nullptr;
   };
 
