@@ -96,14 +96,19 @@ namespace softgrain
     FEValues<dim>      fe_values(*mapping_q,
                             fe,
                             quadrature,
-                            update_gradients | update_JxW_values |
+                            update_values | update_gradients | update_JxW_values |
                                 update_quadrature_points);
     const unsigned int n_u = fe.n_dofs_per_cell(), n_q = quadrature.size();
     const unsigned int n_p = n_pressure_functions, n_cells = tria.n_active_cells();
     const unsigned int p_degree = fe_parameters.degree - 1;
     ReferenceCells    &cache    = reference_cells;
     cache.n_q                   = n_q;
+    cache.component.resize(n_u);
+    for (unsigned int i = 0; i < n_u; ++i)
+      cache.component[i] = fe.system_to_component_index(i).first;
     cache.JxW.resize(std::size_t(n_cells) * n_q);
+    cache.points.resize(std::size_t(n_cells) * n_q);
+    cache.shape_values.resize(std::size_t(n_cells) * n_u * n_q);
     cache.shape_grads.resize(std::size_t(n_cells) * n_u * n_q);
     cache.pressure_basis.resize(std::size_t(n_cells) * n_p * n_q);
     cache.dof_indices.resize(std::size_t(n_cells) * n_u);
@@ -113,10 +118,17 @@ namespace softgrain
         fe_values.reinit(cell);
         const std::size_t c = cell->active_cell_index();
         for (unsigned int q = 0; q < n_q; ++q)
-          cache.JxW[c * n_q + q] = fe_values.JxW(q);
+          {
+            cache.JxW[c * n_q + q]    = fe_values.JxW(q);
+            cache.points[c * n_q + q] = fe_values.quadrature_point(q);
+          }
         for (unsigned int i = 0; i < n_u; ++i)
           for (unsigned int q = 0; q < n_q; ++q)
-            cache.shape_grads[(c * n_u + i) * n_q + q] = fe_values.shape_grad(i, q);
+            {
+              cache.shape_values[(c * n_u + i) * n_q + q] =
+                  fe_values.shape_value_component(i, q, cache.component[i]);
+              cache.shape_grads[(c * n_u + i) * n_q + q] = fe_values.shape_grad(i, q);
+            }
         cell->get_dof_indices(local_dofs);
         std::copy(
             local_dofs.begin(), local_dofs.end(), cache.dof_indices.begin() + c * n_u);
@@ -224,6 +236,7 @@ namespace softgrain
                                    update_quadrature_points);
     Vector<double>                       force_values(dim);
     std::vector<types::global_dof_index> local_dofs(n_u);
+    const bool                           unconstrained = constraints.n_constraints() == 0;
     if (three_field &&
         condensation_cache.size() != tria.n_active_cells() * c.cache_size())
       condensation_cache.resize(tria.n_active_cells() * c.cache_size());
@@ -292,7 +305,16 @@ namespace softgrain
         status.force_scale += c.cell_scale.norm_sqr();
         if (internal_force)
           internal_force->add(local_dofs, c.cell_internal);
-        if (matrix && rhs)
+        if (unconstrained)
+          {
+            // the same sums entry by entry, without the constraints' row lookups
+            // (3-6 % of a compression step at N_p = 1500)
+            if (matrix)
+              matrix->add(local_dofs, c.cell_matrix, false);
+            if (rhs)
+              rhs->add(local_dofs, c.cell_rhs);
+          }
+        else if (matrix && rhs)
           constraints.distribute_local_to_global(
               c.cell_matrix, c.cell_rhs, local_dofs, *matrix, *rhs);
         else if (matrix)
@@ -352,71 +374,81 @@ namespace softgrain
   }
 
   template <int dim>
+  template <typename Visitor>
+  void
+  DeformableBody<dim>::visit_quadrature_points(const Vector<double> &state,
+                                               const bool            with_values,
+                                               Visitor             &&visit) const
+  {
+    // grad u (and u) at the quadrature points from the reference cells, summed as
+    // FEValues sums them (shape function outside, zero values skipped): the same bits
+    // as get_function_gradients/values() without building FEValues and the mapping
+    // (at N_p = 1500 that construction, per body and call, was 40 % of level 1)
+    const ReferenceCells       &cache = reference_cells;
+    const unsigned int          n_q = cache.n_q, n_u = cache.component.size();
+    std::vector<Tensor<2, dim>> grad_u(n_q);
+    std::vector<Tensor<1, dim>> u_q(with_values ? n_q : 0);
+    for (std::size_t c = 0; c < tria.n_active_cells(); ++c)
+      {
+        const types::global_dof_index *dof_indices = cache.dof_indices.data() + c * n_u;
+        for (unsigned int q = 0; q < n_q; ++q)
+          grad_u[q] = 0;
+        for (auto &value : u_q)
+          value = 0;
+        for (unsigned int i = 0; i < n_u; ++i)
+          {
+            const double value = state(dof_indices[i]);
+            if (value == 0.0)
+              continue;
+            const unsigned int    d      = cache.component[i];
+            const Tensor<1, dim> *grad_i = cache.shape_grads.data() + (c * n_u + i) * n_q;
+            for (unsigned int q = 0; q < n_q; ++q)
+              grad_u[q][d] += value * grad_i[q];
+            if (with_values)
+              {
+                const double *value_i = cache.shape_values.data() + (c * n_u + i) * n_q;
+                for (unsigned int q = 0; q < n_q; ++q)
+                  u_q[q][d] += value * value_i[q];
+              }
+          }
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            Tensor<2, dim> F = grad_u[q];
+            for (unsigned int d = 0; d < dim; ++d)
+              F[d][d] += 1.0;
+            const Point<dim> &X = cache.points[c * n_q + q];
+            visit(determinant(F),
+                  cache.JxW[c * n_q + q],
+                  with_values ? Point<dim>(X + u_q[q]) : X);
+          }
+      }
+  }
+
+  template <int dim>
   AssemblyStatus
   DeformableBody<dim>::jacobian_range(const Vector<double> &state) const
   {
-    FEValues<dim>               fe_values(*mapping_q, fe, quadrature, update_gradients);
-    std::vector<Tensor<2, dim>> grad_u(quadrature.size());
-    AssemblyStatus              status;
+    AssemblyStatus status;
     status.min_J = std::numeric_limits<double>::max();
     status.max_J = -std::numeric_limits<double>::max();
-    for (const auto &cell : dofs.active_cell_iterators())
-      {
-        fe_values.reinit(cell);
-        fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(state, grad_u);
-        for (const auto &g : grad_u)
-          {
-            Tensor<2, dim> F = g;
-            for (unsigned int d = 0; d < dim; ++d)
-              F[d][d] += 1.0;
-            const double J = determinant(F);
-            status.min_J   = std::min(status.min_J, J);
-            status.max_J   = std::max(status.max_J, J);
-          }
-      }
+    visit_quadrature_points(
+        state, false, [&](const double J, double, const Point<dim> &) {
+          status.min_J = std::min(status.min_J, J);
+          status.max_J = std::max(status.max_J, J);
+        });
     status.admissible = status.min_J > 0.0;
     if (!status.admissible)
       status.inadmissible = "det F <= 0";
     return status;
   }
 
-  namespace
-  {
-    /// Calls visit(det F, JxW) at every quadrature point of displacement @p state.
-    template <int dim, typename Visitor>
-    void
-    visit_jacobians(const Mapping<dim>       &mapping,
-                    const FiniteElement<dim> &fe,
-                    const Quadrature<dim>    &quadrature,
-                    const DoFHandler<dim>    &dofs,
-                    const Vector<double>     &state,
-                    Visitor                 &&visit)
-    {
-      FEValues<dim> fe_values(
-          mapping, fe, quadrature, update_gradients | update_JxW_values);
-      std::vector<Tensor<2, dim>> grad_u(quadrature.size());
-      for (const auto &cell : dofs.active_cell_iterators())
-        {
-          fe_values.reinit(cell);
-          fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(state, grad_u);
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-            {
-              Tensor<2, dim> F = grad_u[q];
-              for (unsigned int d = 0; d < dim; ++d)
-                F[d][d] += 1.0;
-              visit(determinant(F), fe_values.JxW(q));
-            }
-        }
-    }
-  } // namespace
-
   template <int dim>
   double
   DeformableBody<dim>::current_volume(const Vector<double> &state) const
   {
     double volume = 0;
-    visit_jacobians(
-        *mapping_q, fe, quadrature, dofs, state, [&](const double J, const double JxW) {
+    visit_quadrature_points(
+        state, false, [&](const double J, const double JxW, const Point<dim> &) {
           volume += J * JxW;
         });
     return volume;
@@ -427,9 +459,10 @@ namespace softgrain
   DeformableBody<dim>::min_jacobian(const Vector<double> &state) const
   {
     double min_J = std::numeric_limits<double>::max();
-    visit_jacobians(*mapping_q, fe, quadrature, dofs, state, [&](const double J, double) {
-      min_J = std::min(min_J, J);
-    });
+    visit_quadrature_points(
+        state, false, [&](const double J, double, const Point<dim> &) {
+          min_J = std::min(min_J, J);
+        });
     return min_J;
   }
 
@@ -437,30 +470,14 @@ namespace softgrain
   Point<dim>
   DeformableBody<dim>::current_centroid(const Vector<double> &state) const
   {
-    FEValues<dim>               fe_values(*mapping_q,
-                            fe,
-                            quadrature,
-                            update_values | update_gradients | update_quadrature_points |
-                                update_JxW_values);
-    std::vector<Tensor<2, dim>> grad_u(quadrature.size());
-    std::vector<Tensor<1, dim>> u_q(quadrature.size());
-    double                      volume = 0;
-    Tensor<1, dim>              moment;
-    for (const auto &cell : dofs.active_cell_iterators())
-      {
-        fe_values.reinit(cell);
-        fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(state, grad_u);
-        fe_values[FEValuesExtractors::Vector(0)].get_function_values(state, u_q);
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
-          {
-            Tensor<2, dim> F = grad_u[q];
-            for (unsigned int d = 0; d < dim; ++d)
-              F[d][d] += 1.0;
-            const double dv = determinant(F) * fe_values.JxW(q);
-            volume += dv;
-            moment += (fe_values.quadrature_point(q) + u_q[q]) * dv;
-          }
-      }
+    double         volume = 0;
+    Tensor<1, dim> moment;
+    visit_quadrature_points(
+        state, true, [&](const double J, const double JxW, const Point<dim> &x) {
+          const double dv = J * JxW;
+          volume += dv;
+          moment += x * dv;
+        });
     return Point<dim>(moment / volume);
   }
 

@@ -1,7 +1,7 @@
 #include <softgrain/base/exceptions.h>
+#include <softgrain/base/wall_clock.h>
 #include <softgrain/solver/integrated_body.h>
 
-#include <deal.II/base/timer.h>
 #include <deal.II/grid/grid_tools.h>
 
 #include <algorithm>
@@ -180,7 +180,7 @@ namespace softgrain
                             const std::vector<unsigned int> &contact_nodes)
   {
     admissible = true;
-    dealii::Timer               timer;
+    WallClock                   timer;
     const MoreauJeanParameters &settings = *step.settings;
     const double                h = step.h, theta = settings.theta;
     Vector<double>             &u = deformable->displacement();
@@ -194,7 +194,7 @@ namespace softgrain
                            constraints,
                            contact_nodes,
                            compliance_columns);
-        condensation_seconds += timer.wall_time();
+        condensation_seconds += timer.seconds();
         return;
       }
     start_linearised = false;
@@ -218,7 +218,7 @@ namespace softgrain
     Vector<double> residual(u.size());
     if (!assemble(step, keep, residual))
       return;
-    assembly_seconds += timer.wall_time();
+    assembly_seconds += timer.seconds();
     timer.restart();
     if (!keep && !factorise(step))
       return;
@@ -229,12 +229,12 @@ namespace softgrain
       constraints.distribute(dv_free);
     }
     start_linearised = it == 1;
-    factorisation_seconds += timer.wall_time();
+    factorisation_seconds += timer.seconds();
     timer.restart();
     // condensation onto the contact nodes: A^-1 e for both DoFs of each
     compliance.compute(
         iteration_matrix, boundary_nodes, constraints, contact_nodes, compliance_columns);
-    condensation_seconds += timer.wall_time();
+    condensation_seconds += timer.seconds();
   }
 
   bool

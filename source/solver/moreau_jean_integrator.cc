@@ -1,8 +1,8 @@
+#include <softgrain/base/wall_clock.h>
 #include <softgrain/solver/contact_condensation.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
 
 #include <deal.II/base/parallel.h>
-#include <deal.II/base/timer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -147,7 +147,9 @@ namespace softgrain
           was_candidate.insert(node_antagonist(c));
         const std::size_t n_forced = forced.size();
         double            too_deep = 0;
-        const auto        at_end   = detect(0, {}, &too_deep);
+        const WallClock   end_detection;
+        const auto        at_end = detect(0, {}, &too_deep);
+        report.work.detection_seconds += end_detection.seconds();
         // a node this deep inside another body is no contact the step can resolve (it
         // would be dropped, and the bodies pass through each other): the step failed
         if (too_deep > 0)
@@ -229,8 +231,8 @@ namespace softgrain
     const double               step_scale = settings.theta * h;
 
     // --- detection and the pattern of the step's contact problem
-    dealii::Timer detection_timer;
-    auto          candidates = detect(h, forced);
+    WallClock detection_timer;
+    auto      candidates = detect(h, forced);
     merge_by_key(candidates, relinearised);
     last_candidates.clear();
     for (const auto &c : candidates)
@@ -241,7 +243,7 @@ namespace softgrain
     for (const auto &body : bodies)
       n_boundary_nodes.push_back(body->boundary().size());
     const ContactCondensation condensation(candidates, n_boundary_nodes, walls, h);
-    report.work.detection_seconds = detection_timer.wall_time();
+    report.work.detection_seconds = detection_timer.seconds();
 
     for (unsigned int b = 0; b < bodies.size(); ++b)
       bodies[b]->begin_attempt(step, condensation.contact_nodes(b).size());
@@ -293,7 +295,7 @@ namespace softgrain
 
         if (nc > 0)
           {
-            dealii::Timer                                 contact_timer;
+            WallClock                                     contact_timer;
             std::vector<ContactCondensation::BodyIterate> iterates;
             for (const auto &body : bodies)
               iterates.push_back({&body->boundary(),
@@ -306,7 +308,7 @@ namespace softgrain
             report.work.active_set_iterations += result.active_set_iterations;
             report.work.primal_iterations += result.primal_iterations;
             report.work.active_set_factorisations += result.active_set_factorisations;
-            report.work.contact_seconds += contact_timer.wall_time();
+            report.work.contact_seconds += contact_timer.seconds();
             ++report.work.contact_solves;
             report.nlgs_error = result.error;
             if (!result.converged)
@@ -378,9 +380,11 @@ namespace softgrain
                                const std::vector<double>     &wall_velocity,
                                StepReport                    &report)
   {
-    const double h = step.h, theta = settings.theta;
-    for_each_body([&](const unsigned int, IntegratedBody &body) {
+    const double        h = step.h, theta = settings.theta;
+    std::vector<double> kinetic_energy(bodies.size());
+    for_each_body([&](const unsigned int b, IntegratedBody &body) {
       body.accept(step);
+      kinetic_energy[b] = body.kinetic_energy();
     });
     for (unsigned int w = 0; w < walls.size(); ++w)
       {
@@ -451,7 +455,7 @@ namespace softgrain
                   report.deepest_body    = b;
                 }
             }
-        const double energy = body.kinetic_energy();
+        const double energy = kinetic_energy[b];
         report.kinetic_energy += energy;
         if (energy > report.max_body_kinetic_energy)
           {

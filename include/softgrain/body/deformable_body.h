@@ -272,7 +272,10 @@ namespace softgrain
     struct ReferenceCells
     {
       unsigned int                         n_q = 0;
+      std::vector<unsigned int>            component;      ///< (i): its nonzero one
       std::vector<double>                  JxW;            ///< (cell, q)
+      std::vector<Point<dim>>              points;         ///< (cell, q)
+      std::vector<double>                  shape_values;   ///< (cell, i, q)
       std::vector<Tensor<1, dim>>          shape_grads;    ///< (cell, i, q)
       std::vector<double>                  pressure_basis; ///< (cell, a, q): N_p
       std::vector<types::global_dof_index> dof_indices;    ///< (cell, i)
@@ -280,6 +283,13 @@ namespace softgrain
     ReferenceCells reference_cells;
     void
     build_reference_cells();
+    /// Calls visit(det F, JxW, x) at every quadrature point of displacement @p state,
+    /// x the current position with @p with_values, else the reference one.
+    template <typename Visitor>
+    void
+    visit_quadrature_points(const Vector<double> &state,
+                            bool                  with_values,
+                            Visitor             &&visit) const;
 
     /// per cell, from the last assemble(): G (n_u x n_p), H (n_p x n_p),
     /// r_J, r_p; the Newton step's cell increments are recovered from them
