@@ -10,13 +10,16 @@
 #     -DCMAKE_BUILD_TYPE=Release && cmake --build /tmp/old/build -j2
 # Usage (from the repository root):
 #   bench/bench_scaling.sh [BUILD=build] [OLD_BUILD] [LEVELS=3] [N_LIST=16,64,256,1024,1500]
-#                          [PRM=prm/isotropic_compression_paper.prm] [THREADS=2]
+#                          [PRM=auto] [THREADS=2]
+# PRM auto: prm/isotropic_compression.prm below N_p = 256 (its deposit at phi 0.7; the
+# paper's 0.78 cannot be placed with few disks), prm/isotropic_compression_paper.prm
+# (deposit at 0.78, time step 4) from 256 on, as in doc/benchmarks.md.
 set -euo pipefail
 build=${1:-build}
 old=${2:-}
 levels=${3:-3}
 sizes=${4:-16,64,256,1024,1500}
-prm=${5:-prm/isotropic_compression_paper.prm}
+prm=${5:-auto}
 threads=${6:-2}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -28,9 +31,13 @@ done
 
 # the row "all" of one bench_compression run, and its peak memory [MB] from time -v
 run() {
-  local folder=$1 n=$2 tag=$3
+  local folder=$1 n=$2 tag=$3 file=$prm
+  if [ "$file" = auto ]; then
+    file=prm/isotropic_compression_paper.prm
+    [ "$n" -lt 256 ] && file=prm/isotropic_compression.prm
+  fi
   /usr/bin/time -f '%M' -o "$work/$tag.$n.mem" \
-    "$folder/bench/bench_compression" "$levels" "$threads" "$n" "$prm" \
+    "$folder/bench/bench_compression" "$levels" "$threads" "$n" "$file" \
     > "$work/$tag.$n.out"
   cat "$work/$tag.$n.out"
 }
