@@ -61,17 +61,8 @@ namespace softgrain
   {
     // grad u at the quadrature points, summed as FEValues does (shape function
     // outside, zero values skipped): the same bits as get_function_gradients()
-    for (unsigned int q = 0; q < n_q; ++q)
-      grad_u[q] = 0;
-    for (unsigned int i = 0; i < n_u; ++i)
-      {
-        const double value = state(dof_indices[i]);
-        if (value == 0.0)
-          continue;
-        const Tensor<1, dim> *grad_i = shape_gradients + i * n_q;
-        for (unsigned int q = 0; q < n_q; ++q)
-          grad_u[q][component[i]] += value * grad_i[q];
-      }
+    sum_cell_gradients(
+        state, dof_indices, component.data(), shape_gradients, n_u, n_q, grad_u.data());
     for (unsigned int q = 0; q < n_q; ++q)
       {
         F[q] = grad_u[q];

@@ -391,24 +391,25 @@ namespace softgrain
     for (std::size_t c = 0; c < tria.n_active_cells(); ++c)
       {
         const types::global_dof_index *dof_indices = cache.dof_indices.data() + c * n_u;
-        for (unsigned int q = 0; q < n_q; ++q)
-          grad_u[q] = 0;
-        for (auto &value : u_q)
-          value = 0;
-        for (unsigned int i = 0; i < n_u; ++i)
+        sum_cell_gradients(state,
+                           dof_indices,
+                           cache.component.data(),
+                           cache.shape_grads.data() + c * n_u * n_q,
+                           n_u,
+                           n_q,
+                           grad_u.data());
+        if (with_values)
           {
-            const double value = state(dof_indices[i]);
-            if (value == 0.0)
-              continue;
-            const unsigned int    d      = cache.component[i];
-            const Tensor<1, dim> *grad_i = cache.shape_grads.data() + (c * n_u + i) * n_q;
-            for (unsigned int q = 0; q < n_q; ++q)
-              grad_u[q][d] += value * grad_i[q];
-            if (with_values)
+            for (auto &value : u_q)
+              value = 0;
+            for (unsigned int i = 0; i < n_u; ++i)
               {
+                const double value = state(dof_indices[i]);
+                if (value == 0.0)
+                  continue;
                 const double *value_i = cache.shape_values.data() + (c * n_u + i) * n_q;
                 for (unsigned int q = 0; q < n_q; ++q)
-                  u_q[q][d] += value * value_i[q];
+                  u_q[q][cache.component[i]] += value * value_i[q];
               }
           }
         for (unsigned int q = 0; q < n_q; ++q)
@@ -458,12 +459,7 @@ namespace softgrain
   double
   DeformableBody<dim>::min_jacobian(const Vector<double> &state) const
   {
-    double min_J = std::numeric_limits<double>::max();
-    visit_quadrature_points(
-        state, false, [&](const double J, double, const Point<dim> &) {
-          min_J = std::min(min_J, J);
-        });
-    return min_J;
+    return jacobian_range(state).min_J;
   }
 
   template <int dim>

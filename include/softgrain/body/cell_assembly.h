@@ -14,6 +14,34 @@ namespace softgrain
 {
   using namespace dealii;
 
+  /// grad u at a cell's @p n_q quadrature points from the values of @p state at the
+  /// cell's @p n_u DoFs, with their shape gradients (i, q) and components: summed as
+  /// FEValues sums them (shape function outside, zero values skipped), so the same
+  /// bits as get_function_gradients(). Shared by the assembly and the body's
+  /// measures (det F, areas, centroids).
+  template <int dim>
+  inline void
+  sum_cell_gradients(const Vector<double>          &state,
+                     const types::global_dof_index *dof_indices,
+                     const unsigned int            *component,
+                     const Tensor<1, dim>          *shape_gradients,
+                     const unsigned int             n_u,
+                     const unsigned int             n_q,
+                     Tensor<2, dim>                *grad_u)
+  {
+    for (unsigned int q = 0; q < n_q; ++q)
+      grad_u[q] = 0;
+    for (unsigned int i = 0; i < n_u; ++i)
+      {
+        const double value = state(dof_indices[i]);
+        if (value == 0.0)
+          continue;
+        const Tensor<1, dim> *grad_i = shape_gradients + i * n_q;
+        for (unsigned int q = 0; q < n_q; ++q)
+          grad_u[q][component[i]] += value * grad_i[q];
+      }
+  }
+
   /// What an assembly found: whether the state is admissible (J > 0 at every
   /// quadrature point and, for three-field, projected dilatation > 0) and the range of J.
   struct AssemblyStatus
