@@ -45,7 +45,8 @@ namespace softgrain
           members.push_back(i);
       if (members.empty())
         return true;
-      if (has_base && changes_from_base(active) <= change_limit())
+      if (has_base && changes_from_base(active) <= change_limit() &&
+          n_columns + missing_columns() <= column_budget)
         {
           if (right_hand_side_stale)
             solve_base_right_hand_side();
@@ -115,12 +116,37 @@ namespace softgrain
     std::vector<int> change_index;
     long             n_entering = 0;
 
+    // how many solves with the factor (S_BB^-1 v_j, a forward and a backward sweep,
+    // 4 nnz(L) flops each) one factorisation of S_BB costs; set by factorise(). Past
+    // it, a new factorisation is cheaper than the columns of the next set: at N_p =
+    // 1500, P/E = 0.5 (27600 contacts in the base) a factorisation takes 0.4 s and a
+    // column 4 ms, so the old limit of m / 32 = 860 changes spent 3.3 s on columns
+    double column_budget = 16;
+
     long
     change_limit() const
     {
-      // a new column costs a forward and backward solve, the capacitance system
-      // its size cubed: beyond this, a new factorisation is cheaper
+      // the capacitance system's size cubed: beyond this, a new factorisation is
+      // cheaper whatever the columns cost
       return std::max<long>(16, long(base_members.size()) / 32);
+    }
+
+    // the changes of the last changes_from_base() without their column S_BB^-1 v_j
+    long
+    missing_columns() const
+    {
+      return std::count_if(changes.begin(), changes.end(), [&](const int j) {
+        return column_of[j] < 0;
+      });
+    }
+
+    // the factorisation's flops over those of one solve with its factor, from the
+    // column counts c_j of L (CHOLMOD reports both sums for its factor)
+    static double
+    solves_per_factorisation(const double factorisation_flops,
+                             const double factor_entries)
+    {
+      return std::max(16.0, factorisation_flops / (4 * factor_entries));
     }
 
     long
@@ -216,6 +242,7 @@ namespace softgrain
               llt.reset();
               return false;
             }
+          column_budget = solves_per_factorisation(llt->cholmod().fl, llt->cholmod().lnz);
         }
       else
         {
@@ -228,6 +255,16 @@ namespace softgrain
               ldlt.reset();
               return false;
             }
+          const auto &L       = ldlt->matrixL().nestedExpression();
+          double      flops   = 0;
+          double      entries = 0;
+          for (long j = 0; j < m; ++j)
+            {
+              const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j] + 1;
+              flops += c * c;
+              entries += c;
+            }
+          column_budget = solves_per_factorisation(flops, entries);
         }
       solve_base_right_hand_side();
       Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
@@ -236,7 +273,7 @@ namespace softgrain
           if (base_index[i] >= 0)
             U(base_index[i], w) += 1;
       Z_walls  = walls.empty() ? Eigen::MatrixXd(m, 0) : solve_with_factor(U);
-      Z        = Eigen::MatrixXd(m, std::min<long>(2 * change_limit(), nc));
+      Z        = Eigen::MatrixXd(m, std::min<long>(2 * long(column_budget), nc));
       has_base = true;
       return true;
     }

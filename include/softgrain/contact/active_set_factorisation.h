@@ -23,7 +23,10 @@ namespace softgrain
   /// capacitance (Schur complement) system on the changes: E's columns bordered onto
   /// S_BB, D's impulses pinned to zero by multipliers, the walls' terms as in
   /// Woodbury's formula. Its size is |E| + |D| + walls; each contact costs one solve with
-  /// the factor, once per base. A set too far from the base becomes the new base; an
+  /// the factor, once per base. A set too far from the base becomes the new base: one
+  /// whose capacitance system would pass max(16, |B| / 32), or whose new columns would
+  /// bring those solved since the base past the factorisation's cost in solves with
+  /// its factor (its flops over 4 nnz(L)); an
   /// update whose residual misses N_AA x = -q_A by more than 1e-9 |q_A| is
   /// refactorised.
   class ActiveSetFactorisation
