@@ -35,6 +35,76 @@
 
 using namespace softgrain;
 
+namespace
+{
+  /// A synthetic dense packing: G x G bodies on a triangular lattice, 8 node contacts
+  /// per neighbour pair, a dense random SPD compliance block per body, q from a known
+  /// solution @p r_exact with ~87 % of the contacts loaded
+  FrictionContactProblem
+  synthetic_packing(const unsigned int G, std::mt19937 &random, Eigen::VectorXd &r_exact)
+  {
+    const unsigned int                     per_pair = 8;
+    std::vector<std::vector<unsigned int>> on_body(G * G);
+    unsigned int                           nc  = 0;
+    const auto                             add = [&](unsigned int a, unsigned int b) {
+      for (unsigned int k = 0; k < per_pair; ++k, ++nc)
+        {
+          on_body[a].push_back(nc);
+          on_body[b].push_back(nc);
+        }
+    };
+    for (unsigned int i = 0; i < G; ++i)
+      for (unsigned int j = 0; j < G; ++j)
+        {
+          const unsigned int b = i * G + j;
+          if (j + 1 < G)
+            add(b, b + 1);
+          if (i + 1 < G)
+            add(b, b + G);
+          if (i + 1 < G && j + 1 < G)
+            add(b, b + G + 1);
+        }
+    std::uniform_real_distribution<double> uniform(0, 1);
+    std::vector<Eigen::Triplet<double>>    entries;
+    for (const auto &list : on_body)
+      {
+        const long            m = list.size();
+        const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(m, m, [&]() {
+          return 2 * uniform(random) - 1;
+        });
+        const Eigen::MatrixXd block =
+            B * B.transpose() / m + 0.1 * Eigen::MatrixXd::Identity(m, m);
+        for (long a = 0; a < m; ++a)
+          for (long b = 0; b < m; ++b)
+            {
+              entries.emplace_back(2 * list[a], 2 * list[b], block(a, b));
+              if (a == b)
+                entries.emplace_back(2 * list[a] + 1, 2 * list[a] + 1, 1.0);
+            }
+      }
+    FrictionContactProblem problem;
+    problem.n_contacts = nc;
+    problem.W.resize(2 * nc, 2 * nc);
+    problem.W.setFromTriplets(entries.begin(), entries.end());
+    problem.mu = Eigen::VectorXd::Zero(nc);
+    // q from a known solution: r* > 0 on the active contacts, u* > 0 on the others
+    r_exact                 = Eigen::VectorXd::Zero(2 * nc);
+    Eigen::VectorXd u_exact = r_exact;
+    for (unsigned int i = 0; i < nc; ++i)
+      (uniform(random) < 0.87 ? r_exact : u_exact)(2 * i) = 0.1 + uniform(random);
+    problem.q = u_exact - problem.W * r_exact;
+    return problem;
+  }
+
+  FrictionContactProblem
+  synthetic_packing(const unsigned int G)
+  {
+    std::mt19937    random(1);
+    Eigen::VectorXd r_exact;
+    return synthetic_packing(G, random, r_exact);
+  }
+} // namespace
+
 int
 main(int argc, char **argv)
 {
@@ -111,58 +181,13 @@ main(int argc, char **argv)
               "supernodal_s");
   for (const unsigned int G : {6u, 8u, 10u, 12u, 16u})
     {
-      const unsigned int                     per_pair = 8;
-      std::vector<std::vector<unsigned int>> on_body(G * G);
-      unsigned int                           nc  = 0;
-      const auto                             add = [&](unsigned int a, unsigned int b) {
-        for (unsigned int k = 0; k < per_pair; ++k, ++nc)
-          {
-            on_body[a].push_back(nc);
-            on_body[b].push_back(nc);
-          }
-      };
-      for (unsigned int i = 0; i < G; ++i)
-        for (unsigned int j = 0; j < G; ++j)
-          {
-            const unsigned int b = i * G + j;
-            if (j + 1 < G)
-              add(b, b + 1);
-            if (i + 1 < G)
-              add(b, b + G);
-            if (i + 1 < G && j + 1 < G)
-              add(b, b + G + 1);
-          }
       std::mt19937                           random(1);
       std::uniform_real_distribution<double> uniform(0, 1);
-      std::vector<Eigen::Triplet<double>>    entries;
-      for (const auto &list : on_body)
-        {
-          const long            m = list.size();
-          const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(m, m, [&]() {
-            return 2 * uniform(random) - 1;
-          });
-          const Eigen::MatrixXd block =
-              B * B.transpose() / m + 0.1 * Eigen::MatrixXd::Identity(m, m);
-          for (long a = 0; a < m; ++a)
-            for (long b = 0; b < m; ++b)
-              {
-                entries.emplace_back(2 * list[a], 2 * list[b], block(a, b));
-                if (a == b)
-                  entries.emplace_back(2 * list[a] + 1, 2 * list[a] + 1, 1.0);
-              }
-        }
-      FrictionContactProblem problem;
-      problem.n_contacts = nc;
-      problem.W.resize(2 * nc, 2 * nc);
-      problem.W.setFromTriplets(entries.begin(), entries.end());
-      problem.mu = Eigen::VectorXd::Zero(nc);
-      // q from a known solution: r* > 0 on the active contacts, u* > 0 on the others
-      Eigen::VectorXd r_exact = Eigen::VectorXd::Zero(2 * nc), u_exact = r_exact;
-      for (unsigned int i = 0; i < nc; ++i)
-        (uniform(random) < 0.87 ? r_exact : u_exact)(2 * i) = 0.1 + uniform(random);
-      problem.q = u_exact - problem.W * r_exact;
-      ActiveSetSolver::Result best;
-      double                  seconds = 1e300, difference = 0;
+      Eigen::VectorXd                        r_exact;
+      const FrictionContactProblem problem = synthetic_packing(G, random, r_exact);
+      const unsigned int           nc      = problem.n_contacts;
+      ActiveSetSolver::Result      best;
+      double                       seconds = 1e300, difference = 0;
       for (int repeat = 0; repeat < 3; ++repeat)
         {
           Eigen::VectorXd r, u;
@@ -197,9 +222,13 @@ main(int argc, char **argv)
       Eigen::SparseMatrix<double> S(nc, nc);
       {
         std::vector<Eigen::Triplet<double>> normal;
-        for (const auto &e : entries)
-          if (e.row() % 2 == 0 && e.col() % 2 == 0)
-            normal.emplace_back(e.row() / 2, e.col() / 2, e.value());
+        for (unsigned int i = 0; i < nc; ++i)
+          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(problem.W,
+                                                                              2 * i);
+               it;
+               ++it)
+            if (it.col() % 2 == 0)
+              normal.emplace_back(i, it.col() / 2, it.value());
         S.setFromTriplets(normal.begin(), normal.end());
       }
       use_single_threaded_blas(); // as in the solver (it did it already)
@@ -230,6 +259,75 @@ main(int argc, char **argv)
           warm_seconds,
           simplicial,
           supernodal);
+    }
+
+  std::printf(
+      "\n# when a set becomes a new base: one supernodal factorisation of the normal "
+      "block of a synthetic packing (analysis included, best of 3) against solves with "
+      "its factor in blocks of 10 and 100 columns; 'ratio' is the factorisation's "
+      "seconds over those of one column (blocks of 10 and 100), 'model' the budget of "
+      "new columns the solver derives from fl, nnz and lnz "
+      "(ActiveSetFactorisation::supernodal_solves_per_factorisation)\n");
+  std::printf("%4s %8s %10s %10s %10s %12s %12s %12s %8s %8s %8s\n",
+              "G",
+              "contacts",
+              "nnz_lower",
+              "fl",
+              "lnz",
+              "factor_s",
+              "column10_s",
+              "column100_s",
+              "ratio10",
+              "ratio100",
+              "model");
+  for (const unsigned int G : {8u, 12u, 16u, 24u, 32u})
+    {
+      const FrictionContactProblem        problem = synthetic_packing(G);
+      const unsigned int                  nc      = problem.n_contacts;
+      std::vector<Eigen::Triplet<double>> lower;
+      for (unsigned int i = 0; i < nc; ++i)
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(problem.W,
+                                                                            2 * i);
+             it;
+             ++it)
+          if (it.col() % 2 == 0 && it.col() / 2 >= long(i))
+            lower.emplace_back(it.col() / 2, i, it.value());
+      Eigen::SparseMatrix<double> S(nc, nc);
+      S.setFromTriplets(lower.begin(), lower.end());
+      double factor_s = 1e300, fl = 0, lnz = 0;
+      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
+      for (int repeat = 0; repeat < 3; ++repeat)
+        {
+          ActiveSetFactorisation::set_supernodal_options(llt.cholmod());
+          dealii::Timer timer;
+          llt.compute(S);
+          factor_s = std::min(factor_s, timer.wall_time());
+          fl       = llt.cholmod().fl;
+          lnz      = llt.cholmod().lnz;
+        }
+      double column_s[2] = {1e300, 1e300};
+      for (int b = 0; b < 2; ++b)
+        for (int repeat = 0; repeat < 3; ++repeat)
+          {
+            const long            k = b == 0 ? 10 : 100;
+            const Eigen::MatrixXd V = Eigen::MatrixXd::Random(nc, k);
+            dealii::Timer         timer;
+            const Eigen::MatrixXd X = llt.solve(V);
+            column_s[b]             = std::min(column_s[b], timer.wall_time() / k);
+          }
+      std::printf("%4u %8u %10ld %10.3e %10.3e %12.4f %12.3e %12.3e %8.0f %8.0f %8.0f\n",
+                  G,
+                  nc,
+                  long(S.nonZeros()),
+                  fl,
+                  lnz,
+                  factor_s,
+                  column_s[0],
+                  column_s[1],
+                  factor_s / column_s[0],
+                  factor_s / column_s[1],
+                  ActiveSetFactorisation::supernodal_solves_per_factorisation(
+                      fl, double(S.nonZeros()), lnz));
     }
 
   std::printf(

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace softgrain
 {
@@ -116,12 +117,14 @@ namespace softgrain
     std::vector<int> change_index;
     long             n_entering = 0;
 
-    // how many solves with the factor (S_BB^-1 v_j, a forward and a backward sweep,
-    // 4 nnz(L) flops each) one factorisation of S_BB costs; set by factorise(). Past
-    // it, a new factorisation is cheaper than the columns of the next set: at N_p =
-    // 1500, P/E = 0.5 (27600 contacts in the base) a factorisation takes 0.4 s and a
-    // column 4 ms, so the old limit of m / 32 = 860 changes spent 3.3 s on columns
-    double column_budget = 16;
+    // how many solves with the factor (S_BB^-1 v_j, a forward and a backward sweep)
+    // one factorisation of S_BB costs; set by factorise(). Past it, a new
+    // factorisation is cheaper than the columns of the next set: at N_p = 1500, P/E =
+    // 0.5 (27600 contacts in the base) a factorisation takes 0.4 s and a column 4 ms,
+    // so the limit of m / 32 = 860 changes alone spent 3.3 s on one set's columns.
+    // Unbounded for the simplicial LDL^T (below supernodal_minimum), where the change
+    // limit alone decides, as before.
+    double column_budget = std::numeric_limits<double>::infinity();
 
     long
     change_limit() const
@@ -138,15 +141,6 @@ namespace softgrain
       return std::count_if(changes.begin(), changes.end(), [&](const int j) {
         return column_of[j] < 0;
       });
-    }
-
-    // the factorisation's flops over those of one solve with its factor, from the
-    // column counts c_j of L (CHOLMOD reports both sums for its factor)
-    static double
-    solves_per_factorisation(const double factorisation_flops,
-                             const double factor_entries)
-    {
-      return std::max(16.0, factorisation_flops / (4 * factor_entries));
     }
 
     long
@@ -242,7 +236,8 @@ namespace softgrain
               llt.reset();
               return false;
             }
-          column_budget = solves_per_factorisation(llt->cholmod().fl, llt->cholmod().lnz);
+          column_budget = ActiveSetFactorisation::supernodal_solves_per_factorisation(
+              llt->cholmod().fl, double(inner.size()), llt->cholmod().lnz);
         }
       else
         {
@@ -255,16 +250,7 @@ namespace softgrain
               ldlt.reset();
               return false;
             }
-          const auto &L       = ldlt->matrixL().nestedExpression();
-          double      flops   = 0;
-          double      entries = 0;
-          for (long j = 0; j < m; ++j)
-            {
-              const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j] + 1;
-              flops += c * c;
-              entries += c;
-            }
-          column_budget = solves_per_factorisation(flops, entries);
+          column_budget = std::numeric_limits<double>::infinity();
         }
       solve_base_right_hand_side();
       Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
@@ -272,8 +258,9 @@ namespace softgrain
         for (const unsigned int i : walls[w]->contacts)
           if (base_index[i] >= 0)
             U(base_index[i], w) += 1;
-      Z_walls  = walls.empty() ? Eigen::MatrixXd(m, 0) : solve_with_factor(U);
-      Z        = Eigen::MatrixXd(m, std::min<long>(2 * long(column_budget), nc));
+      Z_walls = walls.empty() ? Eigen::MatrixXd(m, 0) : solve_with_factor(U);
+      Z       = Eigen::MatrixXd(
+          m, std::min<long>(2 * std::min<double>(column_budget, change_limit()), nc));
       has_base = true;
       return true;
     }
@@ -465,6 +452,18 @@ namespace softgrain
     common.print              = 0;
     common.nmethods           = 1;
     common.method[0].ordering = CHOLMOD_AMD;
+  }
+
+  double
+  ActiveSetFactorisation::supernodal_solves_per_factorisation(const double flops,
+                                                              const double matrix_entries,
+                                                              const double factor_entries)
+  {
+    // on this machine (real contact blocks of the N_p = 1500 run at P/E = 0.5, 1000 to
+    // 31000 contacts) the analysis and the numeric factorisation took 1.0e-10 s per
+    // flop plus 9.3e-8 s per entry of S_BB's lower triangle, a column in blocks of 10
+    // to 100 4.5e-10 s per entry of L
+    return std::max(16.0, (flops + 930 * matrix_entries) / (4.5 * factor_entries));
   }
 
   ActiveSetFactorisation::ActiveSetFactorisation(

@@ -26,7 +26,8 @@ namespace softgrain
   /// the factor, once per base. A set too far from the base becomes the new base: one
   /// whose capacitance system would pass max(16, |B| / 32), or whose new columns would
   /// bring those solved since the base past the factorisation's cost in solves with
-  /// its factor (its flops over 4 nnz(L)); an
+  /// its factor (supernodal factorisations only: a cost model in their flops and the
+  /// entries of S_BB and L); an
   /// update whose residual misses N_AA x = -q_A by more than 1e-9 |q_A| is
   /// refactorised.
   class ActiveSetFactorisation
@@ -64,6 +65,16 @@ namespace softgrain
     /// which times that factorisation alone.
     static void
     set_supernodal_options(cholmod_common_struct &common);
+
+    /// What one supernodal factorisation of S_BB costs in solves with its factor (one
+    /// column S_BB^-1 v each), from its flops and the entries of S_BB's lower triangle
+    /// and of L (CHOLMOD's fl and lnz): the budget of new columns after which a set is
+    /// factorised and becomes the base. bench_contact (section 2) prints it beside the
+    /// measured ratio.
+    static double
+    supernodal_solves_per_factorisation(double flops,
+                                        double matrix_entries,
+                                        double factor_entries);
 
   private:
     class Implementation;
