@@ -8,7 +8,9 @@
 //     ~87 % of the contacts active in the exact solution): seconds and factorisations
 //     of ActiveSetSolver::solve from a cold start, and one factorisation of the whole
 //     normal block by Eigen's simplicial LDL^T against CHOLMOD's supernodal LL^T (the
-//     size from which the solver uses CHOLMOD comes from this table).
+//     size from which the solver uses CHOLMOD comes from this table); then, up to
+//     23560 contacts, CHOLMOD's factorisation against solves with its factor, beside
+//     the budget of new columns that the solver derives from its cost model.
 //  3. The single-particle compression (pressure mode, a short programme of levels) for
 //     k = 1..4: seconds per Moreau-Jean step, per contact solve, and for the whole run.
 // Usage: bench_contact [fc2d folder=SOFTGRAIN_FC2D_DIR] [refinement=3] [levels=10]
