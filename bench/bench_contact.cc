@@ -98,6 +98,25 @@ namespace
     return problem;
   }
 
+  /// W's normal rows and columns (with @p lower_only, their lower triangle, as the
+  /// solver hands it to CHOLMOD)
+  Eigen::SparseMatrix<double>
+  normal_block(const FrictionContactProblem &problem, const bool lower_only)
+  {
+    const unsigned int                  nc = problem.n_contacts;
+    std::vector<Eigen::Triplet<double>> normal;
+    for (unsigned int i = 0; i < nc; ++i)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(problem.W,
+                                                                          2 * i);
+           it;
+           ++it)
+        if (it.col() % 2 == 0 && (!lower_only || it.col() / 2 >= long(i)))
+          normal.emplace_back(it.col() / 2, i, it.value());
+    Eigen::SparseMatrix<double> S(nc, nc);
+    S.setFromTriplets(normal.begin(), normal.end());
+    return S;
+  }
+
   FrictionContactProblem
   synthetic_packing(const unsigned int G)
   {
@@ -221,18 +240,7 @@ main(int argc, char **argv)
                         G,
                         warm.error);
         }
-      Eigen::SparseMatrix<double> S(nc, nc);
-      {
-        std::vector<Eigen::Triplet<double>> normal;
-        for (unsigned int i = 0; i < nc; ++i)
-          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(problem.W,
-                                                                              2 * i);
-               it;
-               ++it)
-            if (it.col() % 2 == 0)
-              normal.emplace_back(i, it.col() / 2, it.value());
-        S.setFromTriplets(normal.begin(), normal.end());
-      }
+      const Eigen::SparseMatrix<double> S = normal_block(problem, false);
       use_single_threaded_blas(); // as in the solver (it did it already)
       double simplicial = 1e300, supernodal = 1e300;
       for (int repeat = 0; repeat < 3; ++repeat)
@@ -284,19 +292,10 @@ main(int argc, char **argv)
               "model");
   for (const unsigned int G : {8u, 12u, 16u, 24u, 32u})
     {
-      const FrictionContactProblem        problem = synthetic_packing(G);
-      const unsigned int                  nc      = problem.n_contacts;
-      std::vector<Eigen::Triplet<double>> lower;
-      for (unsigned int i = 0; i < nc; ++i)
-        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(problem.W,
-                                                                            2 * i);
-             it;
-             ++it)
-          if (it.col() % 2 == 0 && it.col() / 2 >= long(i))
-            lower.emplace_back(it.col() / 2, i, it.value());
-      Eigen::SparseMatrix<double> S(nc, nc);
-      S.setFromTriplets(lower.begin(), lower.end());
-      double factor_s = 1e300, fl = 0, lnz = 0;
+      const FrictionContactProblem      problem  = synthetic_packing(G);
+      const unsigned int                nc       = problem.n_contacts;
+      const Eigen::SparseMatrix<double> S        = normal_block(problem, true);
+      double                            factor_s = 1e300, fl = 0, lnz = 0;
       Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
       for (int repeat = 0; repeat < 3; ++repeat)
         {
