@@ -2,6 +2,7 @@
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/lac/full_matrix.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +33,24 @@ namespace softgrain
     for (const auto &p : points)
       support_points.push_back(p[0]);
     breaks = linear ? support_points : std::vector<double>{0.0, 1.0};
+    // the Bernstein control points from the nodes: the inverse of B_aj = b_j(s_a),
+    // b_j = binom(k, j) s^j (1 - s)^(k - j)
+    {
+      dealii::FullMatrix<double> bernstein(k + 1, k + 1);
+      for (unsigned int a = 0; a <= k; ++a)
+        for (unsigned int j = 0; j <= k; ++j)
+          {
+            double binomial = 1;
+            for (unsigned int i = 1; i <= j; ++i)
+              binomial = binomial * (k - j + i) / i;
+            bernstein(a, j) = binomial * std::pow(support_points[a], j) *
+                              std::pow(1 - support_points[a], k - j);
+          }
+      bernstein.gauss_jordan();
+      for (unsigned int j = 0; j <= k; ++j)
+        for (unsigned int a = 0; a <= k; ++a)
+          to_control.push_back(bernstein(j, a));
+    }
 
     std::vector<unsigned int> vertices = vertex_nodes;
     std::sort(vertices.begin(), vertices.end());
@@ -170,6 +189,49 @@ namespace softgrain
   BoundaryCurve::reference_metric(const unsigned int f, const double xi) const
   {
     return tangent(f, xi, reference_positions).norm();
+  }
+
+  dealii::BoundingBox<2>
+  BoundaryCurve::face_box(const unsigned int f, const std::vector<Point<2>> &x) const
+  {
+    // the ends are control points
+    dealii::BoundingBox<2> b(std::make_pair(x[faces[f][0]], x[faces[f][0]]));
+    b.merge_with(dealii::BoundingBox<2>(std::make_pair(x[faces[f][k]], x[faces[f][k]])));
+    for (unsigned int j = 1; j < k; ++j)
+      {
+        Point<2> c;
+        for (unsigned int a = 0; a <= k; ++a)
+          c += to_control[j * (k + 1) + a] * x[faces[f][a]];
+        b.merge_with(dealii::BoundingBox<2>(std::make_pair(c, c)));
+      }
+    return b;
+  }
+
+  double
+  BoundaryCurve::face_bulge(const unsigned int f, const std::vector<Point<2>> &x) const
+  {
+    const Point<2>    &a = x[faces[f][0]], &b = x[faces[f][k]];
+    const Tensor<1, 2> chord = b - a;
+    double             bulge = 0;
+    for (unsigned int j = 1; j < k; ++j)
+      {
+        Point<2> c;
+        for (unsigned int i = 0; i <= k; ++i)
+          c += to_control[j * (k + 1) + i] * x[faces[f][i]];
+        const double t =
+            std::clamp((c - a) * chord / std::max(chord.norm_square(), 1e-300), 0.0, 1.0);
+        bulge = std::max(bulge, (c - (a + t * chord)).norm());
+      }
+    return bulge;
+  }
+
+  dealii::BoundingBox<2>
+  BoundaryCurve::box(const std::vector<Point<2>> &x) const
+  {
+    dealii::BoundingBox<2> b = face_box(0, x);
+    for (unsigned int f = 1; f < faces.size(); ++f)
+      b.merge_with(face_box(f, x));
+    return b;
   }
 
   std::pair<double, double>

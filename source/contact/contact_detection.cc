@@ -50,14 +50,20 @@ namespace softgrain
     if (!settings.body_contact.enabled || bodies.size() < 2)
       return candidates;
 
-    // broad phase on the boxes of the boundary polygons
+    // broad phase on the boxes of the boundary polygons (node to segment), or of the
+    // curves (points to curve, mortar: a face bulges beyond its nodes' box)
+    const bool curved =
+        settings.discretisation.points_to_curve() || settings.discretisation.mortar();
     std::vector<dealii::BoundingBox<2>> boxes;
     double                              fastest = 0; // node speed [m/s]
     for (const auto &body : bodies)
       {
         for (const auto &v : body.velocity)
           fastest = std::max(fastest, v.norm());
-        boxes.emplace_back(body.position);
+        if (curved)
+          boxes.push_back(body.curve->box(body.position));
+        else
+          boxes.emplace_back(body.position);
       }
     // two nodes approaching each other at most at 2 x fastest, over twice the step
     const double reach = settings.alert_distance + 4 * h * fastest;
@@ -308,8 +314,8 @@ namespace softgrain
             !forced.empty() && forced.count({i, a, -1 - static_cast<int>(j)}) > 0;
         bool near = must;
         for (const auto &[f, local] : slave.faces_of(a))
-          for (const unsigned int b : slave.face(f))
-            near = near || box.point_inside(xs[b]);
+          near = near || box.get_neighbor_type(slave.face_box(f, xs)) !=
+                             dealii::NeighborType::not_neighbors;
         if (!near)
           continue;
         // the nearest polygon gap over the support of psi_a, and the master faces
@@ -333,7 +339,18 @@ namespace softgrain
               *too_deep = std::max(*too_deep, -project(a).gap);
             continue;
           }
+        // the curves may be nearer than the polygons by the faces' bulges
+        double bulge = 0;
         if (!must && nearest >= reach)
+          {
+            for (const auto &[f, local] : slave.faces_of(a))
+              bulge = std::max(bulge, slave.face_bulge(f, xs));
+            double master_bulge = 0;
+            for (const unsigned int g : faces)
+              master_bulge = std::max(master_bulge, master.face_bulge(g, xm));
+            bulge += master_bulge;
+          }
+        if (!must && nearest >= reach + bulge)
           continue;
         const MortarRow row = mortar_row(slave, xs, a, master, xm, faces);
         if (row.empty())

@@ -344,12 +344,10 @@ namespace softgrain
     for (unsigned int f = 0; f < slave.n_faces(); ++f)
       {
         const auto &nodes = slave.face(f);
-        // a face whose nodes are all outside the master's box has no point inside it
-        // (the curve between them bulges by less than the reach)
-        bool near = any_forced;
-        for (const unsigned int a : nodes)
-          near = near || box.point_inside(xs[a]);
-        if (!near)
+        // a face whose curve's box misses the master curve's has no point within reach
+        // (the nodes' box is not enough: the curve bulges beyond it)
+        if (!any_forced && box.get_neighbor_type(slave.face_box(f, xs)) ==
+                               dealii::NeighborType::not_neighbors)
           continue;
         for (unsigned int q = 0; q <= n_q; ++q)
           {

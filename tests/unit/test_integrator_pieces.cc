@@ -63,6 +63,30 @@ namespace
     return s;
   }
 
+  /// the 2 n_faces nodes of a Q2 unit circle's boundary around @p centre, the first
+  /// (a vertex) at the angle @p start, counter-clockwise
+  std::vector<Point<2>>
+  q2_circle_nodes(const Point<2> &centre, const double start, const unsigned int n_faces)
+  {
+    const double          pi = std::acos(-1.0);
+    std::vector<Point<2>> x;
+    for (unsigned int a = 0; a < 2 * n_faces; ++a)
+      {
+        const double angle = start + a * pi / n_faces;
+        x.emplace_back(centre[0] + std::cos(angle), centre[1] + std::sin(angle));
+      }
+    return x;
+  }
+  /// its vertices: every other node
+  std::vector<unsigned int>
+  q2_circle_vertices(const unsigned int n_faces)
+  {
+    std::vector<unsigned int> vertices;
+    for (unsigned int a = 0; a < 2 * n_faces; a += 2)
+      vertices.push_back(a);
+    return vertices;
+  }
+
   RigidWall
   fixed_wall(const double nx, const double ny, const double position, const double mu)
   {
@@ -576,17 +600,9 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
     return n_samples + (f * n_q + q) * PointsToCurveDetection::dip_rows_per_interval + r;
   };
   const auto disk = [&](const Point<2> &centre, const double start) {
-    std::vector<Point<2>> x;
-    for (unsigned int a = 0; a < 2 * n_faces; ++a)
-      {
-        const double angle = start + a * pi / n_faces;
-        x.emplace_back(centre[0] + std::cos(angle), centre[1] + std::sin(angle));
-      }
-    return x;
+    return q2_circle_nodes(centre, start, n_faces);
   };
-  std::vector<unsigned int> vertices;
-  for (unsigned int a = 0; a < 2 * n_faces; a += 2)
-    vertices.push_back(a);
+  const std::vector<unsigned int> vertices = q2_circle_vertices(n_faces);
   // the closest points at xi = 1/3 of face 0 (left) and of face 3 (right)
   const double          face_angle = 2 * pi / n_faces;
   std::vector<Point<2>> left       = disk(Point<2>(0, 0), -face_angle / 3),
@@ -709,6 +725,70 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
       EXPECT_LT(point.distance(expected), 1e-14);
     }
   EXPECT_LT(lowest_gap(narrow_with), -0.7 * narrow);
+}
+
+// Two Q2 disks (radius 1, 8 faces) whose closest points are a quarter into a face of
+// each, where the curve reaches 0.9995 from the centre but the nodes only 0.981: the
+// curves overlap by 0.0039 while their nodes' boxes are 0.033 apart, more than twice
+// the alert distance (0.01). The broad phase and the face search take the curves'
+// boxes (BoundaryCurve::box, of the Bernstein control points), so points to curve finds
+// the overlap from both sides; with the nodes' boxes (as until 2026-12-24) it did not
+// find the pair: at N_p = 256 a lens 0.012 d deep at P/E = 0.5 had no row, 1.4e-3 of a
+// disk's area.
+TEST(ContactDetection, CurvedContactSearchesTheCurvesBoxesNotTheNodes)
+{
+  const double                    pi = std::acos(-1.0), delta = 0.005, alert = 0.01;
+  const unsigned int              n_faces  = 8;
+  const std::vector<unsigned int> vertices = q2_circle_vertices(n_faces);
+  // the nodes at +-pi/16 around the closest points (a vertex and a face's middle)
+  const std::vector<Point<2>> left  = q2_circle_nodes(Point<2>(0, 0), -pi / 16, n_faces),
+                              right = q2_circle_nodes(
+                                  Point<2>(2 - delta, 0), pi - pi / 16, n_faces);
+  const BoundaryCurve left_curve(2, left, vertices), right_curve(2, right, vertices);
+  std::vector<BoundaryKinematics> bodies = {at_rest(left), at_rest(right)};
+  bodies[0].curve                        = &left_curve;
+  bodies[1].curve                        = &right_curve;
+
+  // the nodes' boxes are apart, the curves' boxes overlap, and hold the curves
+  auto left_nodes  = dealii::BoundingBox<2>(left),
+       right_nodes = dealii::BoundingBox<2>(right);
+  left_nodes.extend(alert);
+  right_nodes.extend(alert);
+  ASSERT_EQ(left_nodes.get_neighbor_type(right_nodes),
+            dealii::NeighborType::not_neighbors);
+  const auto left_box = left_curve.box(left), right_box = right_curve.box(right);
+  EXPECT_NE(left_box.get_neighbor_type(right_box), dealii::NeighborType::not_neighbors);
+  for (unsigned int f = 0; f < n_faces; ++f)
+    for (unsigned int i = 0; i <= 100; ++i)
+      {
+        EXPECT_TRUE(left_curve.face_box(f, left).point_inside(
+            left_curve.point(f, i / 100.0, left), 1e-12));
+        EXPECT_TRUE(left_box.point_inside(left_curve.point(f, i / 100.0, left), 1e-12));
+      }
+  const double reach = left_curve.point(0, 0.25, left)[0];
+  EXPECT_GT(reach, 0.999);
+  // the middle control point of the face: 2 x_1 - (x_0 + x_2) / 2
+  EXPECT_NEAR(left_box.get_boundary_points().second[0],
+              2 * std::cos(pi / 16) - 0.5 * (std::cos(pi / 16) + std::cos(3 * pi / 16)),
+              1e-14);
+  // at least the sagitta of a 45 degree arc, 1 - cos(pi / 8)
+  EXPECT_GT(left_curve.face_bulge(0, left), 1 - std::cos(pi / 8));
+
+  ContactDetection::Settings s     = detection_settings(alert, true, true);
+  s.discretisation.method          = ContactDiscretisation::Method::points_to_curve;
+  s.discretisation.points_per_face = 6;
+  s.maximum_penetration            = 1e-4;
+  const auto rows                  = ContactDetection(s).detect(bodies, {}, {}, 0);
+  double     lowest[2]             = {1, 1};
+  for (const auto &c : rows)
+    lowest[c.contact.body] = std::min(lowest[c.contact.body], c.gap0);
+  // the overlap: 1 - delta - 2 (1 - 0.99945), to the samples' distance from the
+  // closest points
+  for (const unsigned int b : {0u, 1u})
+    {
+      EXPECT_LT(lowest[b], -0.0035) << "body " << b;
+      EXPECT_GT(lowest[b], -0.0040) << "body " << b;
+    }
 }
 
 // ========================================================================= warm start

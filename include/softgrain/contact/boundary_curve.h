@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/polynomial.h>
 
@@ -102,6 +103,20 @@ namespace softgrain
     double
     reference_metric(unsigned int f, double xi) const;
 
+    /// The box of face @p f's curve with the node positions @p x: the box of its
+    /// Bernstein control points, whose convex hull holds the curve. The nodes' box
+    /// does not: a face bulges beyond its chord (by 0.012 d on a face of the
+    /// N_p = 256 packing at P/E = 0.5, more than the alert distance).
+    dealii::BoundingBox<2>
+    face_box(unsigned int f, const std::vector<Point<2>> &x) const;
+    /// how far face @p f's curve may stray from its chord: the largest distance of a
+    /// control point from the chord (the convex hull's) [m]
+    double
+    face_bulge(unsigned int f, const std::vector<Point<2>> &x) const;
+    /// the box of the whole curve (of every face's)
+    dealii::BoundingBox<2>
+    box(const std::vector<Point<2>> &x) const;
+
     /// The closest point of face @p f to @p p: its parameter (Newton on
     /// (x(xi) - p) . x'(xi) = 0 from the chord's closest point, kept in [0, 1]) and
     /// the squared distance.
@@ -150,13 +165,15 @@ namespace softgrain
     }
 
   private:
-    unsigned int                                         k      = 1;
-    bool                                                 linear = false;
-    std::vector<double>                                  support_points, breaks;
-    double                                               mean_face = 0;
-    std::vector<dealii::Polynomials::Polynomial<double>> basis;
-    std::vector<Point<2>>                                reference_positions;
-    std::vector<std::vector<unsigned int>>               faces;
+    unsigned int        k      = 1;
+    bool                linear = false;
+    std::vector<double> support_points, breaks;
+    /// (k + 1) x (k + 1), row-major: control point j = sum_a to_control[j][a] x_a
+    std::vector<double>                                             to_control;
+    double                                                          mean_face = 0;
+    std::vector<dealii::Polynomials::Polynomial<double>>            basis;
+    std::vector<Point<2>>                                           reference_positions;
+    std::vector<std::vector<unsigned int>>                          faces;
     std::vector<std::vector<std::pair<unsigned int, unsigned int>>> node_faces;
     std::vector<unsigned int>                                       segment_face;
     std::vector<double>                                             weights;

@@ -54,8 +54,8 @@ namespace softgrain
                         const std::set<NodeAntagonist>        &held,
                         std::vector<ContactCandidate>         &candidates) const;
 
-    /// the sample points of body @p i against the curve of body @p j, whose polygon's
-    /// box is @p box_j
+    /// the sample points of body @p i against the curve of body @p j, whose curve's
+    /// box (BoundaryCurve::box) is @p box_j
     void
     add_body_candidates(const PairSearch             &search,
                         unsigned int                  i,
