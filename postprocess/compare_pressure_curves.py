@@ -5,9 +5,10 @@ interpolated quadratically in phi, both curves rising), over a phi range; and th
 fits b and phi_pmax (summary.json). For mesh convergence, give the coarser run first.
 
 usage: postprocess/compare_pressure_curves.py RUN_A RUN_B [--phi-min 0.80]
-       [--phi-max 0.985] [--tolerance T]
-With --tolerance, the exit status is 1 when the largest relative difference of P exceeds T
-(a check for scripts and tests), 0 otherwise.
+       [--phi-max 0.985] [--tolerance T] [--fit-tolerance F]
+With --tolerance, the exit status is 1 when the largest relative difference of P exceeds T,
+or (with --fit-tolerance) when b or phi_pmax differ by more than F relative (a check for
+scripts and tests), 0 otherwise.
 """
 import argparse
 import csv
@@ -56,6 +57,7 @@ def main():
     parser.add_argument("--phi-min", type=float, default=0.80)
     parser.add_argument("--phi-max", type=float, default=0.985)
     parser.add_argument("--tolerance", type=float)
+    parser.add_argument("--fit-tolerance", type=float)
     args = parser.parse_args()
     a, sa = load(args.run_a)
     b, sb = load(args.run_b)
@@ -77,13 +79,18 @@ def main():
                  "of the second")
     print(f"# levels compared over phi in [{args.phi_min}, {args.phi_max}]: {compared}; "
           f"largest difference {worst:+.3e} at phi = {worst_phi:.4f}")
+    fits_apart = False
     for key in ("b", "phi_pmax"):
         if key in sa and key in sb:
+            difference = sa[key] / sb[key] - 1
             print(f"# {key}: {sa[key]:.5f} / {sb[key]:.5f} "
-                  f"(relative difference {sa[key] / sb[key] - 1:+.2e})")
+                  f"(relative difference {difference:+.2e})")
+            fits_apart |= args.fit_tolerance is not None and abs(difference) > args.fit_tolerance
+        elif args.fit_tolerance is not None:
+            sys.exit(f"compare_pressure_curves: no {key} in both summaries")
     print(f"# seconds: {sa.get('total_seconds', float('nan')):.1f} / "
           f"{sb.get('total_seconds', float('nan')):.1f}")
-    if args.tolerance is not None and abs(worst) > args.tolerance:
+    if (args.tolerance is not None and abs(worst) > args.tolerance) or fits_apart:
         sys.exit(1)
 
 

@@ -59,3 +59,16 @@ add_test(NAME fc2d.against_siconos
                  $<TARGET_FILE:softgrain> ${SOFTGRAIN_FC2D_DIR})
 set_tests_properties(fc2d.against_siconos PROPERTIES LABELS "fc2d" SKIP_RETURN_CODE 77
                      TIMEOUT 900)
+
+# Long studies (tens of minutes), not in the default run: configure with
+# -DSOFTGRAIN_STUDY_TESTS=ON and run `ctest --test-dir build -L study`.
+option(SOFTGRAIN_STUDY_TESTS "add the long studies (label study) to the tests" OFF)
+if(SOFTGRAIN_STUDY_TESTS)
+  # the single particle under pressure control, refinement 3 against 4 (issue 22, 5)
+  add_test(NAME study.single_particle_mesh_convergence
+           COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/single_particle_mesh_study.sh
+                   ${CMAKE_BINARY_DIR}/study_single_particle 3 3 1 5e-3
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(study.single_particle_mesh_convergence PROPERTIES LABELS "study"
+                       TIMEOUT 7200 ENVIRONMENT "SOFTGRAIN=$<TARGET_FILE:softgrain>")
+endif()
