@@ -771,8 +771,9 @@ TEST(ContactDetection, CurvedContactSearchesTheCurvesBoxesNotTheNodes)
   EXPECT_NEAR(left_box.get_boundary_points().second[0],
               2 * std::cos(pi / 16) - 0.5 * (std::cos(pi / 16) + std::cos(3 * pi / 16)),
               1e-14);
-  // at least the sagitta of a 45 degree arc, 1 - cos(pi / 8)
-  EXPECT_GT(left_curve.face_bulge(0, left), 1 - std::cos(pi / 8));
+  // the middle control point's distance from the chord: twice the sagitta of the
+  // 45 degree arc, 1 - cos(pi / 8)
+  EXPECT_NEAR(left_curve.face_bulge(0, left), 2 * (1 - std::cos(pi / 8)), 1e-12);
 
   ContactDetection::Settings s     = detection_settings(alert, true, true);
   s.discretisation.method          = ContactDiscretisation::Method::points_to_curve;
@@ -789,6 +790,32 @@ TEST(ContactDetection, CurvedContactSearchesTheCurvesBoxesNotTheNodes)
       EXPECT_LT(lowest[b], -0.0035) << "body " << b;
       EXPECT_GT(lowest[b], -0.0040) << "body " << b;
     }
+
+  // the left disk against a square of flat Q2 faces whose left side is x = 0.995: the
+  // disk's face 0 reaches 0.0045 into it while all its nodes lie 0.014 or more outside
+  // (beyond the alert distance); the face is searched by its curve's box, so the
+  // disk's samples have rows there (the square's own samples have them either way)
+  const double                    square_x = 0.995;
+  const std::vector<Point<2>>     square   = {{square_x, -1},
+                                              {square_x + 1, -1},
+                                              {square_x + 2, -1},
+                                              {square_x + 2, 0},
+                                              {square_x + 2, 1},
+                                              {square_x + 1, 1},
+                                              {square_x, 1},
+                                              {square_x, 0}};
+  const BoundaryCurve             square_curve(2, square, {0, 2, 4, 6});
+  std::vector<BoundaryKinematics> disk_and_square = {at_rest(left), at_rest(square)};
+  disk_and_square[0].curve                        = &left_curve;
+  disk_and_square[1].curve                        = &square_curve;
+  for (const unsigned int a : left_curve.face(0))
+    ASSERT_LT(left[a][0], square_x - 1.4 * alert);
+  double lowest_on_disk = 1;
+  for (const auto &c : ContactDetection(s).detect(disk_and_square, {}, {}, 0))
+    if (c.contact.body == 0)
+      lowest_on_disk = std::min(lowest_on_disk, c.gap0);
+  EXPECT_LT(lowest_on_disk, -0.0040);
+  EXPECT_GT(lowest_on_disk, -0.0046);
 }
 
 // ========================================================================= warm start
