@@ -54,16 +54,25 @@ namespace softgrain
     // curves (points to curve, mortar: a face bulges beyond its nodes' box)
     const bool curved =
         settings.discretisation.points_to_curve() || settings.discretisation.mortar();
-    std::vector<dealii::BoundingBox<2>> boxes;
-    double                              fastest = 0; // node speed [m/s]
-    for (const auto &body : bodies)
+    std::vector<dealii::BoundingBox<2>>              boxes;
+    std::vector<std::vector<dealii::BoundingBox<2>>> face_boxes(curved ? bodies.size()
+                                                                       : 0);
+    double                                           fastest = 0; // node speed [m/s]
+    for (unsigned int b = 0; b < bodies.size(); ++b)
       {
+        const BoundaryKinematics &body = bodies[b];
         for (const auto &v : body.velocity)
           fastest = std::max(fastest, v.norm());
-        if (curved)
-          boxes.push_back(body.curve->box(body.position));
-        else
-          boxes.emplace_back(body.position);
+        if (!curved)
+          {
+            boxes.emplace_back(body.position);
+            continue;
+          }
+        for (unsigned int f = 0; f < body.curve->n_faces(); ++f)
+          face_boxes[b].push_back(body.curve->face_box(f, body.position));
+        boxes.push_back(face_boxes[b][0]);
+        for (const auto &face : face_boxes[b])
+          boxes.back().merge_with(face);
       }
     // two nodes approaching each other at most at 2 x fastest, over twice the step
     const double reach = settings.alert_distance + 4 * h * fastest;
@@ -79,7 +88,8 @@ namespace softgrain
           if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end())
             pairs.push_back(pair);
         }
-    const PairSearch search{bodies, h, reach, forced, held, too_deep, candidates};
+    const PairSearch search{
+        bodies, h, reach, forced, held, too_deep, candidates, face_boxes};
     // mortar: the finer boundary of a pair is the slave (its nodes carry the
     // multipliers), the lower index on a tie; one pass, no master/slave bias to undo
     for (const auto &[i, j] : pairs)
@@ -288,7 +298,8 @@ namespace softgrain
                                           const unsigned int            j,
                                           const dealii::BoundingBox<2> &box_j) const
   {
-    const auto &[bodies, h, reach, forced, held, too_deep, candidates] = search;
+    const auto &[bodies, h, reach, forced, held, too_deep, candidates, face_boxes] =
+        search;
     const double                 alert  = settings.alert_distance;
     const BoundaryCurve         &slave  = *bodies[i].curve;
     const BoundaryCurve         &master = *bodies[j].curve;
@@ -314,7 +325,7 @@ namespace softgrain
             !forced.empty() && forced.count({i, a, -1 - static_cast<int>(j)}) > 0;
         bool near = must;
         for (const auto &[f, local] : slave.faces_of(a))
-          near = near || box.get_neighbor_type(slave.face_box(f, xs)) !=
+          near = near || box.get_neighbor_type(face_boxes[i][f]) !=
                              dealii::NeighborType::not_neighbors;
         if (!near)
           continue;

@@ -245,7 +245,8 @@ namespace softgrain
                                               const unsigned int            j,
                                               const dealii::BoundingBox<2> &box_j) const
   {
-    const auto &[bodies, h, reach, forced, held, too_deep, candidates] = search;
+    const auto &[bodies, h, reach, forced, held, too_deep, candidates, face_boxes] =
+        search;
     const double                 alert  = settings.alert_distance;
     const BoundaryCurve         &slave  = *bodies[i].curve;
     const BoundaryCurve         &master = *bodies[j].curve;
@@ -346,7 +347,7 @@ namespace softgrain
         const auto &nodes = slave.face(f);
         // a face whose curve's box misses the master curve's has no point within reach
         // (the nodes' box is not enough: the curve bulges beyond it)
-        if (!any_forced && box.get_neighbor_type(slave.face_box(f, xs)) ==
+        if (!any_forced && box.get_neighbor_type(face_boxes[i][f]) ==
                                dealii::NeighborType::not_neighbors)
           continue;
         for (unsigned int q = 0; q <= n_q; ++q)

@@ -28,5 +28,8 @@ namespace softgrain
     const std::set<NodeAntagonist>        &held;
     double                                *too_deep;
     std::vector<ContactCandidate>         &candidates;
+    /// the curved methods: the box of every face of every body
+    /// (BoundaryCurve::face_box), computed once per detection; empty otherwise
+    const std::vector<std::vector<dealii::BoundingBox<2>>> &face_boxes;
   };
 } // namespace softgrain
