@@ -225,15 +225,6 @@ namespace softgrain
     return bulge;
   }
 
-  dealii::BoundingBox<2>
-  BoundaryCurve::box(const std::vector<Point<2>> &x) const
-  {
-    dealii::BoundingBox<2> b = face_box(0, x);
-    for (unsigned int f = 1; f < faces.size(); ++f)
-      b.merge_with(face_box(f, x));
-    return b;
-  }
-
   std::pair<double, double>
   BoundaryCurve::closest_point(const unsigned int           f,
                                const Point<2>              &p,

@@ -731,10 +731,10 @@ TEST(ContactDetection, MidpointRowsCatchTheLensBetweenTwoSamplePoints)
 // each, where the curve reaches 0.9995 from the centre but the nodes only 0.981: the
 // curves overlap by 0.0039 while their nodes' boxes are 0.033 apart, more than twice
 // the alert distance (0.01). The broad phase and the face search take the curves'
-// boxes (BoundaryCurve::box, of the Bernstein control points), so points to curve finds
-// the overlap from both sides; with the nodes' boxes (as until 2026-12-24) it did not
-// find the pair: at N_p = 256 a lens 0.012 d deep at P/E = 0.5 had no row, 1.4e-3 of a
-// disk's area.
+// boxes (BoundaryCurve::face_box, of the Bernstein control points), so points to curve
+// finds the overlap from both sides; with the nodes' boxes (as until 2026-12-24) it did
+// not find the pair: at N_p = 256 a lens 0.012 d deep at P/E = 0.5 had no row, 1.4e-3 of
+// a disk's area.
 TEST(ContactDetection, CurvedContactSearchesTheCurvesBoxesNotTheNodes)
 {
   const double                    pi = std::acos(-1.0), delta = 0.005, alert = 0.01;
@@ -756,7 +756,14 @@ TEST(ContactDetection, CurvedContactSearchesTheCurvesBoxesNotTheNodes)
   right_nodes.extend(alert);
   ASSERT_EQ(left_nodes.get_neighbor_type(right_nodes),
             dealii::NeighborType::not_neighbors);
-  const auto left_box = left_curve.box(left), right_box = right_curve.box(right);
+  const auto curve_box = [](const BoundaryCurve &curve, const std::vector<Point<2>> &x) {
+    dealii::BoundingBox<2> box = curve.face_box(0, x);
+    for (unsigned int f = 1; f < curve.n_faces(); ++f)
+      box.merge_with(curve.face_box(f, x));
+    return box;
+  };
+  const auto left_box  = curve_box(left_curve, left),
+             right_box = curve_box(right_curve, right);
   EXPECT_NE(left_box.get_neighbor_type(right_box), dealii::NeighborType::not_neighbors);
   for (unsigned int f = 0; f < n_faces; ++f)
     for (unsigned int i = 0; i <= 100; ++i)

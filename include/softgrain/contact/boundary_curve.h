@@ -113,9 +113,6 @@ namespace softgrain
     /// control point from the chord (the convex hull's) [m]
     double
     face_bulge(unsigned int f, const std::vector<Point<2>> &x) const;
-    /// the box of the whole curve (of every face's)
-    dealii::BoundingBox<2>
-    box(const std::vector<Point<2>> &x) const;
 
     /// The closest point of face @p f to @p p: its parameter (Newton on
     /// (x(xi) - p) . x'(xi) = 0 from the chord's closest point, kept in [0, 1]) and

@@ -55,7 +55,7 @@ namespace softgrain
                         std::vector<ContactCandidate>         &candidates) const;
 
     /// the sample points of body @p i against the curve of body @p j, whose curve's
-    /// box (BoundaryCurve::box) is @p box_j
+    /// box (the union of its BoundaryCurve::face_box) is @p box_j
     void
     add_body_candidates(const PairSearch             &search,
                         unsigned int                  i,
