@@ -34,9 +34,15 @@ find_library(CHOLMOD_LIBRARY cholmod)
 if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY)
   message(FATAL_ERROR "softgrain needs CHOLMOD (Debian: libsuitesparse-dev)")
 endif()
+# UMFPACK (the same SuiteSparse) for the frictional active set's non-symmetric systems
+find_library(UMFPACK_LIBRARY umfpack)
+if(NOT UMFPACK_LIBRARY)
+  message(FATAL_ERROR "softgrain needs UMFPACK (Debian: libsuitesparse-dev)")
+endif()
 set_source_files_properties(${CMAKE_SOURCE_DIR}/source/contact/active_set_factorisation.cc
+  ${CMAKE_SOURCE_DIR}/source/contact/frictional_active_set_solver.cc
   PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY})
+target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY})
 deal_ii_setup_target(softgrain_core)
 # deal.II's, Trilinos' and Eigen's headers are most of every translation unit's compile
 # time: parsed once into a precompiled header, which the tests and benches reuse

@@ -3,9 +3,12 @@
 // the same fc2d files at the same tolerance: sweeps, natural-map error, seconds, seconds
 // per sweep and their ratio (median of REPEATS solves each; start-up and reading not
 // counted). Both stop on the same error (fc2d_compute_error's, the one natural_map_error
-// computes), checked after every sweep.
-// Usage: bench_fc2d_nsgs TOLERANCE FILE.dat [FILE.dat ...]
+// computes), checked after every sweep, or after MAX_SWEEPS (default 200000). Then
+// softgrain's semismooth Newton method (FrictionalActiveSetSolver) from r = 0 to the
+// same error: linear systems, error, seconds, and NSGS's seconds over its.
+// Usage: [REPEATS=5] [MAX_SWEEPS=200000] bench_fc2d_nsgs TOLERANCE FILE.dat [FILE ...]
 #include <softgrain/contact/friction_contact_problem.h>
+#include <softgrain/contact/frictional_active_set_solver.h>
 #include <softgrain/contact/nlgs_solver.h>
 
 #include <siconos/numerics/FrictionContactProblem.h>
@@ -20,6 +23,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace
@@ -38,29 +43,56 @@ namespace
     double       seconds = 0;
   };
 
+  unsigned int
+  max_sweeps()
+  {
+    return std::getenv("MAX_SWEEPS") ? std::atoi(std::getenv("MAX_SWEEPS")) : 200000;
+  }
+
+  /// median seconds of @p repeats calls of @p solve, which returns (iterations, error)
+  template <typename Solve>
+  Figures
+  timed(const int repeats, const Solve &solve)
+  {
+    Figures             figures;
+    std::vector<double> seconds;
+    for (int k = 0; k < repeats; ++k)
+      {
+        const auto start                        = std::chrono::steady_clock::now();
+        std::tie(figures.sweeps, figures.error) = solve();
+        seconds.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                .count());
+      }
+    figures.seconds = median(seconds);
+    return figures;
+  }
+
+  Figures
+  softgrain_newton(const std::string &file, const double tolerance, const int repeats)
+  {
+    const softgrain::FrictionContactProblem problem = softgrain::read_fc2d(file);
+    return timed(repeats, [&]() {
+      Eigen::VectorXd r, u;
+      const auto      result =
+          softgrain::FrictionalActiveSetSolver::solve(problem, r, u, tolerance);
+      return std::make_pair(result.iterations, result.error);
+    });
+  }
+
   Figures
   softgrain_nlgs(const std::string &file, const double tolerance, const int repeats)
   {
     const softgrain::FrictionContactProblem problem = softgrain::read_fc2d(file);
     softgrain::NlgsSolver::Parameters       parameters;
     parameters.tolerance      = tolerance;
-    parameters.max_iterations = 200000;
+    parameters.max_iterations = max_sweeps();
     const softgrain::NlgsSolver nlgs(parameters);
-    Figures                     figures;
-    std::vector<double>         seconds;
-    for (int k = 0; k < repeats; ++k)
-      {
-        Eigen::VectorXd r, u;
-        const auto      start  = std::chrono::steady_clock::now();
-        const auto      result = nlgs.solve(problem, r, u);
-        seconds.push_back(
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                .count());
-        figures.sweeps = result.iterations;
-        figures.error  = result.error;
-      }
-    figures.seconds = median(seconds);
-    return figures;
+    return timed(repeats, [&]() {
+      Eigen::VectorXd r, u;
+      const auto      result = nlgs.solve(problem, r, u);
+      return std::make_pair(result.iterations, result.error);
+    });
   }
 
   Figures
@@ -86,7 +118,7 @@ namespace
         std::vector<double> r(n, 0.0), u(n, 0.0);
         SolverOptions      *options = solver_options_create(SICONOS_FRICTION_2D_NSGS);
         options->dparam[SICONOS_DPARAM_TOL]      = tolerance;
-        options->iparam[SICONOS_IPARAM_MAX_ITER] = 200000;
+        options->iparam[SICONOS_IPARAM_MAX_ITER] = max_sweeps();
         const auto start                         = std::chrono::steady_clock::now();
         fc2d_driver(problem, r.data(), u.data(), options);
         seconds.push_back(
@@ -114,7 +146,7 @@ main(int argc, char **argv)
     }
   const double tolerance = std::atof(argv[1]);
   const int    repeats   = std::getenv("REPEATS") ? std::atoi(std::getenv("REPEATS")) : 5;
-  std::printf("%-42s %8s | %8s %9s %9s %10s | %8s %9s %9s %10s | %s\n",
+  std::printf("%-42s %8s | %8s %9s %9s %10s | %8s %9s %9s %10s | %9s | %8s %9s %9s %9s\n",
               "problem",
               "tol",
               "sweeps",
@@ -125,21 +157,29 @@ main(int argc, char **argv)
               "error",
               "s",
               "s/sweep",
-              "softgrain / Siconos per sweep");
-  std::printf("%-42s %8s | %-40s | %-40s |\n",
+              "per sweep",
+              "systems",
+              "error",
+              "s",
+              "NSGS/it");
+  std::printf("%-42s %8s | %-40s | %-40s | %9s | %s\n",
               "",
               "",
               "softgrain NLGS",
-              "Siconos NSGS (C, sparse blocks)");
+              "Siconos NSGS (C, sparse blocks)",
+              "NLGS/NSGS",
+              "softgrain semismooth Newton");
   for (int a = 2; a < argc; ++a)
     {
       const std::string file     = argv[a];
       const Figures     mine     = softgrain_nlgs(file, tolerance, repeats);
       const Figures     peer     = siconos_nsgs(file, tolerance, repeats);
+      const Figures     newton   = softgrain_newton(file, tolerance, repeats);
       const double      mine_per = mine.seconds / std::max(mine.sweeps, 1u);
       const double      peer_per = peer.seconds / std::max(peer.sweeps, 1u);
       std::printf(
-          "%-42s %8.0e | %8u %9.2e %9.4f %10.3e | %8u %9.2e %9.4f %10.3e | %.2f\n",
+          "%-42s %8.0e | %8u %9.2e %9.4f %10.3e | %8u %9.2e %9.4f %10.3e | %9.2f | "
+          "%8u %9.2e %9.4f %9.1f\n",
           file.substr(file.find_last_of('/') + 1).c_str(),
           tolerance,
           mine.sweeps,
@@ -150,6 +190,10 @@ main(int argc, char **argv)
           peer.error,
           peer.seconds,
           peer_per,
-          mine_per / peer_per);
+          mine_per / peer_per,
+          newton.sweeps,
+          newton.error,
+          newton.seconds,
+          peer.seconds / newton.seconds);
     }
 }

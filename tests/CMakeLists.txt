@@ -20,7 +20,8 @@ function(softgrain_add_test_executable name)
 endfunction()
 
 softgrain_add_test_executable(unit_tests unit/test_material.cc unit/test_io.cc
-                              unit/test_contact_solver.cc unit/test_assembly_pieces.cc
+                              unit/test_contact_solver.cc unit/test_frictional_active_set.cc
+                              unit/test_assembly_pieces.cc
                               unit/test_integrator_pieces.cc unit/test_input_fuzz.cc)
 gtest_discover_tests(unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 

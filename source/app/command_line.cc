@@ -3,6 +3,7 @@
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/interruption.h>
 #include <softgrain/base/parameter_file.h>
+#include <softgrain/contact/frictional_active_set_solver.h>
 #include <softgrain/contact/nlgs_solver.h>
 #include <softgrain/io/checkpoint_file.h>
 #include <softgrain/scene/scene.h>
@@ -10,6 +11,7 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -60,8 +62,10 @@ namespace softgrain
              "       softgrain --print-parameters   every parameter with default, "
              "range and documentation\n"
              "       softgrain --solve-fc2d FILE.dat [--tolerance T] "
-             "[--max-iterations N] [--relaxation W] [--output FILE.csv]\n"
-             "                 solve a Siconos fc2d problem with the NLGS\n";
+             "[--max-iterations N] [--relaxation W] [--method nlgs|active-set] "
+             "[--output FILE.csv]\n"
+             "                 solve a Siconos fc2d problem with the NLGS (default) or "
+             "the frictional active set method (semismooth Newton)\n";
     }
 
     /// the value of option @p name: a number in [low, high], an integer if asked
@@ -102,6 +106,7 @@ namespace softgrain
       NlgsSolver::Parameters parameters;
       parameters.max_iterations = 100000;
       std::string output;
+      bool        active_set = false;
       for (int a = 3; a < argc; a += 2)
         {
           const std::string option = argv[a];
@@ -116,6 +121,14 @@ namespace softgrain
             parameters.relaxation = number_option(option, argv[a + 1], 0.05, 1.95);
           else if (option == "--output")
             output = argv[a + 1];
+          else if (option == "--method")
+            {
+              const std::string method = argv[a + 1];
+              if (method != "nlgs" && method != "active-set")
+                throw InputError("--method must be nlgs or active-set, not '" +
+                                 shortened(method) + "'");
+              active_set = method == "active-set";
+            }
           else
             throw InputError("unknown option " + shortened(option) + " for --solve-fc2d");
         }
@@ -126,8 +139,27 @@ namespace softgrain
                          "' is a directory, not a file");
       const FrictionContactProblem problem = read_fc2d(file);
       Eigen::VectorXd              r, u;
-      const auto                   result = NlgsSolver(parameters).solve(problem, r, u);
-      double                       sum_rn = 0;
+      NlgsSolver::Result           result;
+      if (active_set)
+        {
+          // (the NLGS's Result: iterations are the linear systems solved)
+          const auto start = std::chrono::steady_clock::now();
+          const auto sets =
+              FrictionalActiveSetSolver::solve(problem,
+                                               r,
+                                               u,
+                                               parameters.tolerance,
+                                               parameters.max_iterations);
+          result.seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                  .count();
+          result.iterations = sets.iterations;
+          result.error      = sets.error;
+          result.converged  = sets.converged;
+        }
+      else
+        result = NlgsSolver(parameters).solve(problem, r, u);
+      double sum_rn = 0;
       for (unsigned int i = 0; i < problem.n_contacts; ++i)
         sum_rn += r(2 * i);
       out << "contacts=" << problem.n_contacts << " iterations=" << result.iterations
@@ -165,9 +197,9 @@ namespace softgrain
         }
       if (!result.converged)
         {
-          err << "softgrain: failed: NLGS did not reach the tolerance "
-              << parameters.tolerance << " in " << result.iterations << " sweeps"
-              << std::endl;
+          err << "softgrain: failed: " << (active_set ? "the active set method" : "NLGS")
+              << " did not reach the tolerance " << parameters.tolerance << " in "
+              << result.iterations << (active_set ? " systems" : " sweeps") << std::endl;
           return 1;
         }
       return 0;

@@ -1,5 +1,6 @@
 #include <softgrain/contact/active_set_solver.h>
 #include <softgrain/contact/contact_solver.h>
+#include <softgrain/contact/frictional_active_set_solver.h>
 #include <softgrain/contact/lemke_solver.h>
 
 namespace softgrain
@@ -37,8 +38,9 @@ namespace softgrain
         "Contact solver in time steps: nlgs (non-linear Gauss-Seidel), lemke "
         "(exact pivoting on the Stewart-Trinkle LCP, dense), auto (frictionless: "
         "the primal-dual active set method, then Lemke up to 'Lemke maximum "
-        "contacts' where it fails; frictional: Lemke up to that size; NLGS beyond "
-        "and where those fail). A "
+        "contacts' where it fails; frictional: up to 'Newton maximum contacts' the "
+        "semismooth Newton method, then Lemke up to its size; NLGS beyond and where "
+        "those fail). A "
         "body pressed by pressure-controlled walls makes W nearly rank-one "
         "per wall, where Gauss-Seidel converges very slowly.");
     prm.declare_entry(
@@ -50,6 +52,16 @@ namespace softgrain
         "iterate's impulses, D the diagonal of N: for rows that are redundant, as "
         "'Contact discretisation/Method = points to curve' makes them, where N is "
         "only semidefinite and the plain method wanders; 2-3x faster there).");
+    prm.declare_entry(
+        "Newton maximum contacts",
+        "75",
+        Integer(0, 100000000),
+        "Largest frictional problem (in contacts) that 'auto' gives to the semismooth "
+        "Newton method (the frictional active set) first, before Lemke and the NLGS; "
+        "larger ones go to the NLGS. From a warm start the NLGS is the cheaper there "
+        "(N_p = 256, mu = 0.8: 218 s against 304 s with the Newton method at every "
+        "size), and handing its failures over to the Newton method made that run's "
+        "last level 4x dearer [-].");
     prm.declare_entry("Lemke maximum contacts",
                       "300",
                       Integer(1, 100000),
@@ -81,27 +93,40 @@ namespace softgrain
                                 : chosen == "lemke" ? Method::lemke
                                                     : Method::automatic;
     const std::string variant = prm.get("Active set");
-    active_set         = variant == "proximal" ? ActiveSet::proximal : ActiveSet::plain;
-    lemke_max_contacts = prm.get_integer("Lemke maximum contacts");
-    regularisation     = prm.get_double("Regularisation");
+    active_set          = variant == "proximal" ? ActiveSet::proximal : ActiveSet::plain;
+    lemke_max_contacts  = prm.get_integer("Lemke maximum contacts");
+    newton_max_contacts = prm.get_integer("Newton maximum contacts");
+    regularisation      = prm.get_double("Regularisation");
     prm.leave_subsection();
   }
 
-  namespace
-  {
-    NlgsSolver::Parameters
-    with_tolerance(const ContactSolver::Parameters &parameters)
-    {
-      NlgsSolver::Parameters nlgs = parameters.nlgs;
-      nlgs.tolerance              = parameters.tolerance;
-      return nlgs;
-    }
-  } // namespace
-
   ContactSolver::ContactSolver(const Parameters &parameters)
       : settings(parameters)
-      , nlgs(with_tolerance(parameters))
   {
+  }
+
+  bool
+  ContactSolver::solve_by_newton(const FrictionContactProblem &p,
+                                 Eigen::VectorXd              &r,
+                                 Result                       &result) const
+  {
+    Eigen::VectorXd r_set = r, u_set;
+    const auto      set_result =
+        FrictionalActiveSetSolver::solve(p, r_set, u_set, settings.tolerance);
+    result.active_set_iterations += set_result.iterations;
+    result.active_set_factorisations += set_result.iterations;
+    if (set_result.converged)
+      {
+        r                = r_set;
+        result.converged = true;
+        result.error     = set_result.error;
+        return true;
+      }
+    // (r stays: the Newton method's best iterate after a cycle, of lower error, is no
+    // better start for the NLGS; handing the NLGS's failures to the Newton method and
+    // back from that iterate, the N_p = 256, mu = 0.8 run had not finished after 13
+    // minutes, nearly all in the NLGS, against 3.6 for the NLGS alone)
+    return false;
   }
 
   bool
@@ -139,6 +164,12 @@ namespace softgrain
         if (error < natural_map_error(p, r, p.velocity(r)))
           r = r_set;
       }
+    // small frictional sets go to the semismooth Newton method first (sparse, exact;
+    // Lemke's dense pivoting took 80 % of a 16-disk, mu = 0.4 run), then to Lemke (the
+    // larger ones to the NLGS: doc/contact.md, "Dispatch")
+    if (settings.method == Method::automatic && !frictionless &&
+        nc <= settings.newton_max_contacts && solve_by_newton(p, r, result))
+      return true;
     if (settings.method == Method::lemke ||
         (settings.method == Method::automatic && lcp_size <= settings.lemke_max_contacts))
       {
@@ -182,11 +213,13 @@ namespace softgrain
       solved = solve_directly(problem, r, result);
     if (!solved && settings.method != Method::lemke)
       {
+        NlgsSolver::Parameters sweeps = settings.nlgs;
+        sweeps.tolerance              = settings.tolerance;
         Eigen::VectorXd u;
-        const auto      sweeps = nlgs.solve(problem, r, u);
-        result.converged       = sweeps.converged;
-        result.error           = sweeps.error;
-        result.nlgs_sweeps     = sweeps.iterations;
+        const auto      answer = NlgsSolver(sweeps).solve(problem, r, u);
+        result.converged       = answer.converged;
+        result.error           = answer.error;
+        result.nlgs_sweeps     = answer.iterations;
       }
     return result;
   }

@@ -191,6 +191,7 @@ printf '2\n1\n0\n2\n2\n2 2\n1 0\n0 1\n-1 0\n0.3\n' > good.dat
 expect_cli_error fc2d_missing_file "missing.dat" --solve-fc2d missing.dat
 expect_cli_error fc2d_bad_tolerance "tolerance" --solve-fc2d good.dat --tolerance abc
 expect_cli_error fc2d_unknown_option "--frobnicate" --solve-fc2d good.dat --frobnicate 1
+expect_cli_error fc2d_unknown_method "--method must be nlgs or active-set" --solve-fc2d good.dat --method newton
 expect_cli_error fc2d_truncated "unexpected end of file" --solve-fc2d truncated.dat
 # 5e7 contacts declared in a few bytes: refused before anything is allocated
 printf '2\n50000000\n2\n100000000\n100000000\n' > oversized.dat

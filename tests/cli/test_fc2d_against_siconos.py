@@ -100,14 +100,21 @@ def main():
         ("fc2d_granularflowonwall_00667_00000.dat", 1e-10, sn.SICONOS_FRICTION_2D_LEMKE, 1e-8),
         ("fc2d_granularflowonwall_02020_00213.dat", 1e-6, sn.SICONOS_FRICTION_2D_LEMKE, 1e-4),
     ]
+    # the semismooth Newton method (--method active-set) to round-off on all three
+    newton_cases = [
+        ("FC2D_SliderCrankLagrangian00000.dat", 1e-12, sn.SICONOS_FRICTION_2D_ENUM, 1e-10),
+        ("fc2d_granularflowonwall_00667_00000.dat", 1e-12, sn.SICONOS_FRICTION_2D_LEMKE, 1e-10),
+        ("fc2d_granularflowonwall_02020_00213.dat", 1e-12, sn.SICONOS_FRICTION_2D_LEMKE, 1e-8),
+    ]
     failures = 0
-    for name, tolerance, method, u_tolerance in cases:
+    for solver, name, tolerance, method, u_tolerance in (
+            [("nlgs",) + case for case in cases] + [("active-set",) + case for case in newton_cases]):
         path = os.path.join(folder, name)
         nc, W, q, mu = read_fc2d(path)
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "solution.csv")
             run = subprocess.run([softgrain, "--solve-fc2d", path, "--tolerance",
-                                  str(tolerance), "--output", out],
+                                  str(tolerance), "--method", solver, "--output", out],
                                  capture_output=True, text=True)
             line = run.stdout.strip()
             match = re.fullmatch(r"contacts=(\d+) iterations=(\d+) error=(\S+) "
@@ -128,8 +135,8 @@ def main():
               and abs(float(match.group(3)) - error) <= 1e-3 * error + 1e-15
               and np.allclose(u, W @ r + q, atol=1e-12 * max(1.0, np.linalg.norm(u)))
               and error_ref <= 1e-10 and du <= u_tolerance)
-        print(f"{'ok  ' if ok else 'FAIL'} {name}: contacts={nc} softgrain error={error:.3g} "
-              f"(asked {tolerance:g}, {match.group(2)} sweeps, {match.group(4)} s); "
+        print(f"{'ok  ' if ok else 'FAIL'} {name} ({solver}): contacts={nc} softgrain error={error:.3g} "
+              f"(asked {tolerance:g}, {match.group(2)} iterations, {match.group(4)} s); "
               f"independent ({'enumeration' if nc == 2 else 'Lemke'}) error={error_ref:.3g}; "
               f"|u - u_ref|/max(1,|u_ref|) = {du:.3g} (allowed {u_tolerance:g}); "
               f"sum r_n {float(match.group(5)):.6g} vs {r_ref[0::2].sum():.6g}")

@@ -1523,14 +1523,23 @@ TEST(ContactSolverDispatch, FrictionlessAutoIsSolvedByTheActiveSet)
 }
 
 // Method auto: a frictional problem of 4 contacts (16 LCP unknowns <= 300) is solved by
-// Lemke (no active set, no sweep); with 'Lemke maximum contacts' below 16 it goes to the
-// NLGS. Method nlgs sweeps to the same velocities u = W r + q (1e-6).
-TEST(ContactSolverDispatch, FrictionalAutoIsSolvedByLemkeAndNlgsAgrees)
+// the semismooth Newton method (no sweep), method lemke by Lemke (neither), to the same
+// answer; with 'Newton maximum contacts' below 4 and 'Lemke maximum contacts' below 16
+// auto goes to the NLGS. Method nlgs
+// sweeps to the same velocities u = W r + q (1e-6).
+TEST(ContactSolverDispatch, FrictionalAutoIsSolvedByNewtonAndLemkeAndNlgsAgree)
 {
   const FrictionContactProblem problem = small_problem(0.3);
   ContactSolver::Parameters    parameters;
-  Eigen::VectorXd              r_lemke = Eigen::VectorXd::Zero(8);
-  const auto                   lemke = ContactSolver(parameters).solve(problem, r_lemke);
+  Eigen::VectorXd              r_newton = Eigen::VectorXd::Zero(8);
+  const auto newton = ContactSolver(parameters).solve(problem, r_newton);
+  EXPECT_TRUE(newton.converged);
+  EXPECT_GT(newton.active_set_iterations, 0u);
+  EXPECT_EQ(newton.nlgs_sweeps, 0u);
+  parameters.method       = ContactSolver::Method::lemke;
+  Eigen::VectorXd r_lemke = Eigen::VectorXd::Zero(8);
+  const auto      lemke   = ContactSolver(parameters).solve(problem, r_lemke);
+  EXPECT_LT((r_newton - r_lemke).norm(), 1e-9);
   EXPECT_TRUE(lemke.converged);
   EXPECT_EQ(lemke.active_set_iterations, 0u);
   EXPECT_EQ(lemke.nlgs_sweeps, 0u);
@@ -1544,10 +1553,11 @@ TEST(ContactSolverDispatch, FrictionalAutoIsSolvedByLemkeAndNlgsAgrees)
   for (const auto method :
        {ContactSolver::Method::nlgs, ContactSolver::Method::automatic})
     {
-      parameters.method             = method;
-      parameters.lemke_max_contacts = 15;
-      Eigen::VectorXd r             = Eigen::VectorXd::Zero(8);
-      const auto      nlgs          = ContactSolver(parameters).solve(problem, r);
+      parameters.method              = method;
+      parameters.lemke_max_contacts  = 15;
+      parameters.newton_max_contacts = 3;
+      Eigen::VectorXd r              = Eigen::VectorXd::Zero(8);
+      const auto      nlgs           = ContactSolver(parameters).solve(problem, r);
       EXPECT_TRUE(nlgs.converged);
       EXPECT_GT(nlgs.nlgs_sweeps, 0u);
       EXPECT_EQ(nlgs.active_set_iterations, 0u);

@@ -12,10 +12,12 @@ namespace softgrain
   /// The contact problem of a time step, handed to the solver that suits it.
   /// Method auto: a frictionless problem goes to the primal-dual active set method
   /// first (sparse, exact), then to Lemke where that fails and the LCP is small; a
-  /// frictional one to Lemke up to 'Lemke maximum contacts' LCP unknowns (one per
-  /// frictionless contact, four per frictional one); the NLGS takes what is left and
-  /// is the fallback. The direct methods solve W + eps I (Regularisation); a better
-  /// iterate than the warm start that misses the tolerance is kept as the NLGS's start.
+  /// frictional one up to 'Newton maximum contacts' to the semismooth Newton method
+  /// (FrictionalActiveSetSolver), then to Lemke up to 'Lemke maximum contacts' LCP
+  /// unknowns (one per frictionless contact, four per frictional one); the NLGS takes
+  /// what is left and is the fallback. The direct methods solve W + eps I
+  /// (Regularisation); a better iterate than the warm start that misses the tolerance is
+  /// kept as the NLGS's start.
   class ContactSolver
   {
   public:
@@ -37,11 +39,13 @@ namespace softgrain
     /// subsection "Contact solver"
     struct Parameters
     {
-      Method                 method             = Method::automatic;
-      ActiveSet              active_set         = ActiveSet::plain;
-      double                 tolerance          = 1e-8;
-      unsigned int           lemke_max_contacts = 300;
-      double                 regularisation     = 1e-10;
+      Method       method             = Method::automatic;
+      ActiveSet    active_set         = ActiveSet::plain;
+      double       tolerance          = 1e-8;
+      unsigned int lemke_max_contacts = 300;
+      /// frictional problems up to this many contacts go to the Newton method first
+      unsigned int           newton_max_contacts = 75;
+      double                 regularisation      = 1e-10;
       NlgsSolver::Parameters nlgs; ///< sweeps and relaxation; its tolerance is the above
 
       static void
@@ -69,6 +73,13 @@ namespace softgrain
     solve(const FrictionContactProblem &problem, Eigen::VectorXd &r) const;
 
   private:
+    /// the semismooth Newton method (FrictionalActiveSetSolver) from @p r; true if it
+    /// met the tolerance (r then its answer; otherwise r unchanged)
+    bool
+    solve_by_newton(const FrictionContactProblem &p,
+                    Eigen::VectorXd              &r,
+                    Result                       &result) const;
+
     /// the direct methods on @p p (W, or W regularised), the error measured on p;
     /// true if one met the tolerance (r is then its answer)
     bool
@@ -77,6 +88,5 @@ namespace softgrain
                    Result                       &result) const;
 
     Parameters settings;
-    NlgsSolver nlgs;
   };
 } // namespace softgrain
