@@ -45,7 +45,7 @@ namespace softgrain
           : problem(problem)
           , nc(problem.n_contacts)
           , S(normal_block(problem))
-          , diagonal(S.diagonal())
+          , diagonal(nc)
           , q(nc)
           , sets(S, problem.rank_one, q)
           , T(tangential_block(problem))
@@ -53,11 +53,12 @@ namespace softgrain
       {
         for (unsigned int i = 0; i < nc; ++i)
           q_tangential(i) = problem.q(2 * i + 1);
-        for (const auto &term : problem.rank_one)
-          for (const unsigned int i : term.contacts)
-            diagonal(i) += term.coefficient;
+        const Eigen::VectorXd full_diagonal = problem.delassus_diagonal();
         for (unsigned int i = 0; i < nc; ++i)
-          q(i) = problem.q(2 * i);
+          {
+            diagonal(i) = full_diagonal(2 * i);
+            q(i)        = problem.q(2 * i);
+          }
       }
 
       /// The proximal problem of @p N: N + shift D (D the diagonal of N), positive

@@ -35,6 +35,16 @@ namespace softgrain
     return dense;
   }
 
+  Eigen::VectorXd
+  FrictionContactProblem::delassus_diagonal() const
+  {
+    Eigen::VectorXd diagonal = W.diagonal();
+    for (const RankOneTerm &term : rank_one)
+      for (const unsigned int i : term.contacts)
+        diagonal(2 * i) += term.coefficient;
+    return diagonal;
+  }
+
   namespace
   {
     /// Whitespace-separated tokens of a text file, with line numbers for messages.

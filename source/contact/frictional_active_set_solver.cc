@@ -22,17 +22,6 @@ namespace softgrain
       slip_negative  ///< r_t = - mu r_n
     };
 
-    /// the diagonal of W with the rank-one terms (their c on the normal entries)
-    Eigen::VectorXd
-    delassus_diagonal(const FrictionContactProblem &problem)
-    {
-      Eigen::VectorXd diagonal = problem.W.diagonal();
-      for (const auto &term : problem.rank_one)
-        for (const unsigned int c : term.contacts)
-          diagonal(2 * c) += term.coefficient;
-      return diagonal;
-    }
-
     /// Alart-Curnier's states of the iterate (r, u)
     std::vector<char>
     states_of(const FrictionContactProblem &problem,
@@ -93,12 +82,11 @@ namespace softgrain
           }
         return sum;
       };
-      const long            n    = x.size();
-      const Eigen::VectorXd none = Eigen::VectorXd::Zero(n);
-      const double          v0   = violation(none, 0);
+      const long      n  = x.size();
+      Eigen::VectorXd z  = Eigen::VectorXd::Zero(n);
+      const double    v0 = violation(z, 0);
       if (v0 == 0)
         return;
-      Eigen::VectorXd z(n);
       for (long k = 0; k < n; ++k) // (a fixed start, for runs that repeat to the bit)
         z(k) = std::sin(1.2345 * k + 0.5);
       for (unsigned int step = 0; step < 2; ++step)
@@ -276,7 +264,7 @@ namespace softgrain
         result.converged = true;
         return result;
       }
-    const Eigen::VectorXd diagonal = delassus_diagonal(problem);
+    const Eigen::VectorXd diagonal = problem.delassus_diagonal();
     Eigen::VectorXd       rho(2 * nc);
     for (unsigned int k = 0; k < 2 * nc; ++k)
       rho(k) = diagonal(k) > 0 ? 1.0 / diagonal(k) : 1.0;

@@ -43,6 +43,9 @@ namespace softgrain
     /// W with the rank-one terms, dense (for pivoting solvers and tests)
     Eigen::MatrixXd
     dense_delassus() const;
+    /// the diagonal of W with the rank-one terms (their c on the normal entries)
+    Eigen::VectorXd
+    delassus_diagonal() const;
   };
 
   /// Reads a problem in Siconos' plain fc2d `.dat` format (dense or CSparse storage of
