@@ -2,8 +2,6 @@
 #include <softgrain/contact/contact_detection.h>
 #include <softgrain/contact/mortar_coupling.h>
 
-#include <deal.II/base/parallel.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -90,70 +88,32 @@ namespace softgrain
           if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end())
             pairs.push_back(pair);
         }
-    // The pairs in parallel (the narrow phase was 10 % of the main thread at N_p =
-    // 1024, with the second thread idle): fixed chunks of consecutive pairs, each
-    // with its own list, joined in the pairs' order, so that the candidates and
-    // their order do not depend on the threads.
-    const std::size_t                          n_chunks = (pairs.size() + 63) / 64;
-    std::vector<std::vector<ContactCandidate>> found(n_chunks);
-    std::vector<double>                        deepest(n_chunks, 0.0);
-    dealii::parallel::apply_to_subranges(
-        std::size_t(0),
-        n_chunks,
-        [&](const std::size_t begin, const std::size_t end) {
-          for (std::size_t chunk = begin; chunk < end; ++chunk)
-            {
-              const PairSearch  search{bodies,
-                                      h,
-                                      reach,
-                                      forced,
-                                      held,
-                                      too_deep ? &deepest[chunk] : nullptr,
-                                      found[chunk],
-                                      face_boxes};
-              const std::size_t last = std::min(pairs.size(), 64 * (chunk + 1));
-              for (std::size_t p = 64 * chunk; p < last; ++p)
-                add_pair_candidates(search, pairs[p].first, pairs[p].second, boxes);
-            }
-        },
-        1);
-    for (std::size_t chunk = 0; chunk < n_chunks; ++chunk)
-      {
-        candidates.insert(candidates.end(), found[chunk].begin(), found[chunk].end());
-        if (too_deep)
-          *too_deep = std::max(*too_deep, deepest[chunk]);
-      }
-    return candidates;
-  }
-
-  void
-  ContactDetection::add_pair_candidates(
-      const PairSearch                          &search,
-      const unsigned int                         i,
-      const unsigned int                         j,
-      const std::vector<dealii::BoundingBox<2>> &boxes) const
-  {
-    if (settings.discretisation.points_to_curve())
-      {
-        points_to_curve->add_body_candidates(search, i, j, boxes[j]);
-        if (settings.body_contact.two_passes)
-          points_to_curve->add_body_candidates(search, j, i, boxes[i]);
-        return;
-      }
+    const PairSearch search{
+        bodies, h, reach, forced, held, too_deep, candidates, face_boxes};
     // mortar: the finer boundary of a pair is the slave (its nodes carry the
     // multipliers), the lower index on a tie; one pass, no master/slave bias to undo
-    if (settings.discretisation.mortar())
+    for (const auto &[i, j] : pairs)
       {
-        const auto &bodies  = search.bodies;
-        const bool  j_finer = bodies[j].curve->mean_face_length() <
-                             bodies[i].curve->mean_face_length() * (1 - 1e-9);
-        const unsigned int slave = j_finer ? j : i, master = j_finer ? i : j;
-        add_mortar_candidates(search, slave, master, boxes[master]);
-        return;
+        if (settings.discretisation.points_to_curve())
+          {
+            points_to_curve->add_body_candidates(search, i, j, boxes[j]);
+            if (settings.body_contact.two_passes)
+              points_to_curve->add_body_candidates(search, j, i, boxes[i]);
+            continue;
+          }
+        if (settings.discretisation.mortar())
+          {
+            const bool j_finer = bodies[j].curve->mean_face_length() <
+                                 bodies[i].curve->mean_face_length() * (1 - 1e-9);
+            const unsigned int slave = j_finer ? j : i, master = j_finer ? i : j;
+            add_mortar_candidates(search, slave, master, boxes[master]);
+            continue;
+          }
+        add_body_candidates(search, i, j, boxes[j]);
+        if (settings.body_contact.two_passes)
+          add_body_candidates(search, j, i, boxes[i]);
       }
-    add_body_candidates(search, i, j, boxes[j]);
-    if (settings.body_contact.two_passes)
-      add_body_candidates(search, j, i, boxes[i]);
+    return candidates;
   }
 
   void

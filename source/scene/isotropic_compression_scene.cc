@@ -11,7 +11,6 @@
 #include <softgrain/scene/isotropic_compression_scene.h>
 
 #include <deal.II/base/multithread_info.h>
-#include <deal.II/base/parallel.h>
 #include <deal.II/base/timer.h>
 
 #include <cmath>
@@ -83,17 +82,9 @@ namespace softgrain
                        const double                                           E,
                        const unsigned int min_contacts)
     {
-      // in parallel: the equilibrium test asks for this after every step once the
-      // walls balance, and over 1024 bodies it was 3 % of the run on one thread
       std::vector<Point<2>> centroids(bodies.size());
-      dealii::parallel::apply_to_subranges(
-          0u,
-          static_cast<unsigned int>(bodies.size()),
-          [&](const unsigned int begin, const unsigned int end) {
-            for (unsigned int b = begin; b < end; ++b)
-              centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
-          },
-          1);
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        centroids[b] = bodies[b]->current_centroid(bodies[b]->displacement());
       const std::vector<ContactForce> forces = contact_forces(integrator);
       GranularState                   state  = granular_state(
           forces, centroids, radii, walls.width() * walls.height(), d, min_contacts);

@@ -1,7 +1,5 @@
 #include <softgrain/solver/contact_condensation.h>
 
-#include <deal.II/base/parallel.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -35,10 +33,6 @@ namespace softgrain
     for (unsigned int c = 0; c < nc; ++c)
       for (unsigned int k = 0; k < candidates[c].n_terms; ++k)
         entries[candidates[c].terms[k].body].emplace_back(c, k);
-    contact_entries.assign(nc, {});
-    for (unsigned int b = 0; b < n_b; ++b)
-      for (unsigned int e = 0; e < entries[b].size(); ++e)
-        contact_entries[entries[b][e].first].emplace_back(b, e);
     build_pattern();
 
     // walls: their contacts; pressure walls are driven by P x length and yield to
@@ -130,49 +124,48 @@ namespace softgrain
   }
 
   void
-  ContactCondensation::body_block_factors(const unsigned int b,
-                                          const BodyIterate &body,
-                                          BodyBlockFactors  &factors) const
+  ContactCondensation::add_body_blocks(const unsigned int   b,
+                                       const BodyIterate   &body,
+                                       std::vector<double> &W_values) const
   {
     // W_ab = sum over a's terms k and b's terms l of c_k c_l F_k^T C(node_k, node_l)
     // F_l, in two passes: first V(s, b) = sum_l c_l C(node s, node_l) F_l for every
-    // slot s and local contact b (here), then the rows from V (add_rows). Each term
-    // then meets each slot once and each contact once, not each other term: (terms x
-    // slots + terms x contacts) instead of terms^2 (points to curve has three terms
-    // per contact and side, so ~5x fewer operations than the direct double sum).
+    // slot s and local contact b, then the rows from V. Each term then meets each
+    // slot once and each contact once, not each other term: (terms x slots +
+    // terms x contacts) instead of terms^2 (points to curve has three terms per
+    // contact and side, so ~5x fewer operations than the direct double sum).
     const std::size_t n_local = body_contacts[b].size();
     const std::size_t n_slots = nodes[b].size();
     const auto       &list    = entries[b];
     const std::size_t n_e     = list.size();
+    if (n_e == 0)
+      return;
     // per entry: its slot, and c_k times its two directions (n, t)
-    factors.slot_of.resize(n_e);
-    factors.scaled_n.resize(n_e);
-    factors.scaled_t.resize(n_e);
+    std::vector<unsigned int> slot_of(n_e);
+    std::vector<Tensor<1, 2>> scaled_n(n_e), scaled_t(n_e);
     for (std::size_t e = 0; e < n_e; ++e)
       {
         const auto [c, k]         = list[e];
         const ContactCandidate &A = candidates[c];
         const auto [n, t]         = A.term_directions(k);
-        factors.slot_of[e]        = slots[b][A.terms[k].node];
-        factors.scaled_n[e]       = A.terms[k].coefficient * n;
-        factors.scaled_t[e]       = A.terms[k].coefficient * t;
+        slot_of[e]                = slots[b][A.terms[k].node];
+        scaled_n[e]               = A.terms[k].coefficient * n;
+        scaled_t[e]               = A.terms[k].coefficient * t;
       }
     // V(s, l): 2 x 2, component i of slot s's displacement under the unit impulses
     // of contact l along n (column 0) and t (column 1)
-    factors.V.assign(n_slots * n_local * 4, 0.0);
-    if (n_e == 0)
-      return;
+    std::vector<double>    V(n_slots * n_local * 4, 0.0);
     const Eigen::MatrixXd &C = *body.columns;
     for (std::size_t s = 0; s < n_slots; ++s)
       {
         const auto &dof = (*body.boundary)[nodes[b][s]].dofs;
-        double     *Vs  = factors.V.data() + s * n_local * 4;
+        double     *Vs  = V.data() + s * n_local * 4;
         for (std::size_t e = 0; e < n_e; ++e)
           {
-            const unsigned int  col = 2 * factors.slot_of[e];
+            const unsigned int  col = 2 * slot_of[e];
             const double        c00 = C(dof[0], col), c01 = C(dof[0], col + 1);
             const double        c10 = C(dof[1], col), c11 = C(dof[1], col + 1);
-            const Tensor<1, 2> &n = factors.scaled_n[e], &t = factors.scaled_t[e];
+            const Tensor<1, 2> &n = scaled_n[e], &t = scaled_t[e];
             double             *v = Vs + entry_local[b][e] * 4;
             v[0] += c00 * n[0] + c01 * n[1];
             v[1] += c00 * t[0] + c01 * t[1];
@@ -180,26 +173,16 @@ namespace softgrain
             v[3] += c10 * t[0] + c11 * t[1];
           }
       }
-  }
-
-  void
-  ContactCondensation::add_rows(const unsigned int                   ca,
-                                const std::vector<BodyBlockFactors> &factors,
-                                std::vector<double>                 &W_values) const
-  {
-    // the entries of contact ca in the order of their bodies, and within a body in
-    // the order of its entries: each value of W gets its terms in the order of a loop
-    // over bodies, whatever the threads
-    double *row_n = W_values.data() + W_outer[2 * ca];
-    double *row_t = W_values.data() + W_outer[2 * ca + 1];
-    for (const auto &[b, e] : contact_entries[ca])
+    const unsigned int *position = block_position[b].data();
+    for (std::size_t e = 0; e < n_e; ++e)
       {
-        const std::size_t       n_local = body_contacts[b].size();
-        const BodyBlockFactors &f       = factors[b];
-        const unsigned int     *row_position =
-            block_position[b].data() + entry_local[b][e] * n_local;
-        const Tensor<1, 2> &n = f.scaled_n[e], &t = f.scaled_t[e];
-        const double       *Vs = f.V.data() + f.slot_of[e] * n_local * 4;
+        const unsigned int  ca           = list[e].first;
+        const unsigned int  la           = entry_local[b][e];
+        const unsigned int *row_position = position + la * n_local;
+        const Tensor<1, 2> &n = scaled_n[e], &t = scaled_t[e];
+        const double       *Vs    = V.data() + slot_of[e] * n_local * 4;
+        double             *row_n = W_values.data() + W_outer[2 * ca];
+        double             *row_t = W_values.data() + W_outer[2 * ca + 1];
         for (std::size_t lb = 0; lb < n_local; ++lb)
           {
             const double      *v  = Vs + lb * 4;
@@ -242,26 +225,9 @@ namespace softgrain
       }
     // the error's scale without the walls' free flight (FrictionContactProblem)
     problem.q_scale = std::sqrt(q_without_walls);
-    // W's values in parallel (at N_p = 1024 this was 6 % of the main thread, with the
-    // second idle): the bodies' factors V, then the rows, each row by one thread
-    std::vector<double>           W_values(W_inner.size(), 0.0);
-    std::vector<BodyBlockFactors> factors(bodies.size());
-    dealii::parallel::apply_to_subranges(
-        0u,
-        static_cast<unsigned int>(bodies.size()),
-        [&](const unsigned int begin, const unsigned int end) {
-          for (unsigned int b = begin; b < end; ++b)
-            body_block_factors(b, bodies[b], factors[b]);
-        },
-        1);
-    dealii::parallel::apply_to_subranges(
-        0u,
-        nc,
-        [&](const unsigned int begin, const unsigned int end) {
-          for (unsigned int c = begin; c < end; ++c)
-            add_rows(c, factors, W_values);
-        },
-        64);
+    std::vector<double> W_values(W_inner.size(), 0.0);
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      add_body_blocks(b, bodies[b], W_values);
     for (unsigned int w = 0; w < on_wall.size(); ++w)
       if (wall_compliance[w] > 0 && !on_wall[w].empty())
         problem.rank_one.push_back({wall_compliance[w], on_wall[w]});

@@ -81,7 +81,7 @@ namespace softgrain
 
   template <typename Function>
   void
-  MoreauJeanIntegrator::for_each_body(const Function &f) const
+  MoreauJeanIntegrator::for_each_body(const Function &f)
   {
     dealii::parallel::apply_to_subranges(
         0u,
@@ -98,10 +98,10 @@ namespace softgrain
                                const std::set<NodeAntagonist> &forced,
                                double                         *too_deep) const
   {
-    std::vector<BoundaryKinematics> kinematics(bodies.size());
-    for_each_body([&](const unsigned int b, const IntegratedBody &body) {
-      kinematics[b] = body.kinematics();
-    });
+    std::vector<BoundaryKinematics> kinematics;
+    kinematics.reserve(bodies.size());
+    for (const auto &body : bodies)
+      kinematics.push_back(body->kinematics());
     // the contacts that carry force now (points to curve keeps their rows between
     // sample points while there is a dip)
     std::set<NodeAntagonist> held;
@@ -245,9 +245,8 @@ namespace softgrain
     const ContactCondensation condensation(candidates, n_boundary_nodes, walls, h);
     report.work.detection_seconds = detection_timer.seconds();
 
-    for_each_body([&](const unsigned int b, IntegratedBody &body) {
-      body.begin_attempt(step, condensation.contact_nodes(b).size());
-    });
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      bodies[b]->begin_attempt(step, condensation.contact_nodes(b).size());
     Eigen::VectorXd r(2 * nc);
     for (unsigned int c = 0; c < nc; ++c)
       {
@@ -363,11 +362,9 @@ namespace softgrain
     // body with a velocity that put a node 4.3 d inside another the step after, and no
     // cut of h recovered from it)
     {
-      std::vector<double> body_moved(bodies.size(), 0.0);
-      for_each_body([&](const unsigned int b, const IntegratedBody &body) {
-        body_moved[b] = body.largest_step_displacement(step);
-      });
-      const double moved = *std::max_element(body_moved.begin(), body_moved.end());
+      double moved = 0;
+      for (const auto &body : bodies)
+        moved = std::max(moved, body->largest_step_displacement(step));
       if (moved > max_node_travel * length_scale)
         return fail("a node moved " + std::to_string(moved / length_scale) +
                     " body sizes in one step");

@@ -21,7 +21,6 @@
 #include <softgrain/solver/tangent_reuse.h>
 
 #include <deal.II/base/function.h>
-#include <deal.II/base/multithread_info.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
@@ -495,71 +494,6 @@ TEST(ContactDetection, NodeToSegmentBetweenTwoBodies)
   EXPECT_EQ(pairs_of(ContactDetection(detection_settings(0.05, true, false))
                          .detect(apart, {}, {}, 0.1)),
             (std::set<Pair>{{0, 1, -2, 2}}));
-}
-
-// The narrow phase runs over the broad phase's pairs in parallel chunks of 64 pairs,
-// joined in the pairs' order: on 400 jittered 12-gons (760 neighbours, 12 chunks) the
-// candidates of the whole packing are those of each pair detected alone, in the order
-// of the pairs, with the same gaps and weights to the bit, with one thread and with all.
-TEST(ContactDetection, ParallelPairsGiveEachPairsCandidatesInThePairsOrder)
-{
-  std::mt19937                           generator(5);
-  std::uniform_real_distribution<double> jitter(-0.03, 0.03);
-  std::vector<BoundaryKinematics>        bodies;
-  for (unsigned int row = 0; row < 20; ++row)
-    for (unsigned int column = 0; column < 20; ++column)
-      {
-        const Point<2>        centre(0.99 * column + jitter(generator),
-                              0.99 * row + jitter(generator));
-        std::vector<Point<2>> polygon;
-        for (unsigned int a = 0; a < 12; ++a)
-          {
-            const double angle = 2 * M_PI * a / 12 + jitter(generator);
-            polygon.push_back(centre + 0.5 * Point<2>(std::cos(angle), std::sin(angle)));
-          }
-        bodies.push_back(at_rest(polygon));
-      }
-  const ContactDetection detection(detection_settings(0.02, true, true));
-
-  std::vector<ContactCandidate> expected;
-  for (unsigned int i = 0; i < bodies.size(); ++i)
-    for (unsigned int j = i + 1; j < bodies.size(); ++j)
-      for (auto c : detection.detect({bodies[i], bodies[j]}, {}, {}, 0.1))
-        {
-          // the two bodies' numbers in the packing
-          const auto body = [&](const unsigned int k) {
-            return k == 0 ? i : j;
-          };
-          c.contact.body  = body(c.contact.body);
-          c.contact.other = body(c.contact.other);
-          for (unsigned int k = 0; k < c.n_terms; ++k)
-            c.terms[k].body = body(c.terms[k].body);
-          expected.push_back(c);
-        }
-  ASSERT_GT(expected.size(), 1000u);
-
-  for (const unsigned int threads : {1u, dealii::MultithreadInfo::n_cores()})
-    {
-      dealii::MultithreadInfo::set_thread_limit(threads);
-      const auto found = detection.detect(bodies, {}, {}, 0.1);
-      ASSERT_EQ(found.size(), expected.size()) << threads << " threads";
-      for (std::size_t c = 0; c < found.size(); ++c)
-        {
-          EXPECT_EQ(found[c].contact.body, expected[c].contact.body);
-          EXPECT_EQ(found[c].contact.node, expected[c].contact.node);
-          EXPECT_EQ(found[c].contact.other, expected[c].contact.other);
-          EXPECT_EQ(found[c].contact.segment, expected[c].contact.segment);
-          EXPECT_EQ(found[c].gap0, expected[c].gap0);
-          ASSERT_EQ(found[c].n_terms, expected[c].n_terms);
-          for (unsigned int k = 0; k < found[c].n_terms; ++k)
-            {
-              EXPECT_EQ(found[c].terms[k].body, expected[c].terms[k].body);
-              EXPECT_EQ(found[c].terms[k].node, expected[c].terms[k].node);
-              EXPECT_EQ(found[c].terms[k].coefficient, expected[c].terms[k].coefficient);
-            }
-        }
-    }
-  dealii::MultithreadInfo::set_thread_limit();
 }
 
 // A node in the notch of the master polygon (the reflex vertex (0.5, 0.8) of body 1)

@@ -85,13 +85,6 @@ namespace softgrain
     double
     trusted_depth() const;
 
-    /// the candidates of the body pair (@p i, @p j) with the discretisation's method
-    /// (@p boxes: every body's box)
-    void
-    add_pair_candidates(const PairSearch                          &search,
-                        unsigned int                               i,
-                        unsigned int                               j,
-                        const std::vector<dealii::BoundingBox<2>> &boxes) const;
     /// node to segment: the nodes of body @p i against the polygon of body @p j,
     /// whose box is @p box_j
     void

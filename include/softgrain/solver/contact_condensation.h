@@ -67,23 +67,11 @@ namespace softgrain
     /// the sparsity of W: row contact c couples to every contact that shares a body
     void
     build_pattern();
-    /// one body's part of W's blocks c_k c_l F_a^T C F_b: per entry its slot and c_k
-    /// times its directions, and V(slot, local contact) = sum_l c_l C(slot, node_l) F_l
-    struct BodyBlockFactors
-    {
-      std::vector<unsigned int> slot_of;
-      std::vector<Tensor<1, 2>> scaled_n, scaled_t;
-      std::vector<double>       V;
-    };
+    /// adds body @p b's blocks c_k c_l F_a^T C F_b into the values of W
     void
-    body_block_factors(unsigned int       b,
-                       const BodyIterate &body,
-                       BodyBlockFactors  &factors) const;
-    /// adds the blocks of all bodies to the rows of contact @p ca
-    void
-    add_rows(unsigned int                         ca,
-             const std::vector<BodyBlockFactors> &factors,
-             std::vector<double>                 &W_values) const;
+    add_body_blocks(unsigned int         b,
+                    const BodyIterate   &body,
+                    std::vector<double> &W_values) const;
 
     const std::vector<ContactCandidate>   &candidates;
     std::vector<std::vector<int>>          slots; ///< per body: boundary node -> slot
@@ -95,8 +83,6 @@ namespace softgrain
     std::vector<std::vector<unsigned int>>                          body_contacts;
     std::vector<std::vector<unsigned int>>                          entry_local;
     std::vector<std::vector<unsigned int>>                          block_position;
-    /// per contact: its (body, entry) pairs, by body and then entry
-    std::vector<std::vector<std::pair<unsigned int, unsigned int>>> contact_entries;
     /// CSR of W (2 nc rows; rows 2c and 2c + 1 share the columns 2c', 2c' + 1)
     std::vector<int> W_outer, W_inner;
     /// per wall: its contacts, its velocity without contact and its compliance 1 / m

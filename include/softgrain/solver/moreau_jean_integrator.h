@@ -158,12 +158,10 @@ namespace softgrain
            const Eigen::VectorXd         &r,
            const std::vector<double>     &wall_velocity,
            StepReport                    &report);
-    /// Runs @p f(b, body) for every body b, in parallel (const: also for the reads
-    /// of detection and the end-of-step checks, which were serial and at N_p = 1024
-    /// a large part of the second thread's idle time).
+    /// Runs @p f(body) for every body, in parallel.
     template <typename Function>
     void
-    for_each_body(const Function &f) const;
+    for_each_body(const Function &f);
 
     std::vector<std::unique_ptr<IntegratedBody>> bodies;
     std::vector<RigidWall>                      &walls;
