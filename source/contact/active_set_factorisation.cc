@@ -419,18 +419,18 @@ namespace softgrain
       lower_triangle(S, members, index, outer, inner, values);
       const Eigen::Map<const Eigen::SparseMatrix<double>> SAA(
           m, m, inner.size(), outer.data(), inner.data(), values.data());
-      Eigen::MatrixXd U = Eigen::MatrixXd::Zero(m, walls.size());
-      Eigen::VectorXd c(walls.size());
-      for (std::size_t w = 0; w < walls.size(); ++w)
-        {
-          c(w) = walls[w]->coefficient;
-          for (const unsigned int i : walls[w]->contacts)
-            if (index[i] >= 0)
-              U(index[i], w) += 1;
-        }
-      const Eigen::MatrixXd       dense = U * c.asDiagonal() * U.transpose();
-      Eigen::SparseMatrix<double> UCU   = dense.sparseView();
-      // (SAA holds the lower triangle only, which is all that LDL^T reads)
+      // the walls' terms c_w e_w e_w^T on A, lower triangle, as triplets: written out
+      // densely they were an m x m matrix (6 GB at the 27600 loaded contacts of
+      // N_p = 1500 at P/E = 0.5), whatever the walls' share of A
+      std::vector<Eigen::Triplet<double>> wall_terms;
+      for (const auto *term : walls)
+        for (const unsigned int i : term->contacts)
+          for (const unsigned int j : term->contacts)
+            if (index[i] >= 0 && index[j] >= 0 && index[i] >= index[j])
+              wall_terms.emplace_back(index[i], index[j], term->coefficient);
+      Eigen::SparseMatrix<double> UCU(m, m);
+      UCU.setFromTriplets(wall_terms.begin(), wall_terms.end());
+      // (SAA and UCU hold the lower triangle only, which is all that LDL^T reads)
       const Eigen::SparseMatrix<double>                  NAA = SAA + UCU;
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> full(NAA);
       ++factorisations;

@@ -524,6 +524,37 @@ TEST(ActiveSetFactorisation, NewRightHandSideKeepsTheFactorisation)
   EXPECT_LT((x_changed - y_changed).norm(), 1e-12 * y_changed.norm());
 }
 
+// Where S_AA is singular and only the walls' terms make N_AA definite (two contacts
+// with equal rows of S, one of them on a pressure wall; a third, free one), the set is
+// solved from N_AA written out, walls' terms included: the answer is the dense
+// solution of N_AA x = -q_A, and the contact outside the set stays at zero.
+TEST(ActiveSetFactorisation, SingularBlockIsSolvedWithTheWallsTermsWrittenOut)
+{
+  Eigen::MatrixXd S_dense(4, 4);
+  S_dense << 1, 1, 0, 0, //
+      1, 1, 0, 0,        //
+      0, 0, 2, 0.5,      //
+      0, 0, 0.5, 1;
+  const ActiveSetFactorisation::RowMajorMatrix           S = S_dense.sparseView();
+  const std::vector<FrictionContactProblem::RankOneTerm> walls{{0.5, {0, 2}}, {0.0, {1}}};
+  Eigen::VectorXd                                        q(4);
+  q << -1, -2, -0.5, 0.3;
+  const std::vector<char> active{1, 1, 1, 0};
+  ActiveSetFactorisation  sets(S, walls, q);
+  Eigen::VectorXd         x;
+  ASSERT_TRUE(sets.solve(active, x));
+  // the factorisation of S_AA that failed, and N_AA's
+  EXPECT_EQ(sets.factorisations(), 2u);
+  Eigen::MatrixXd N = S_dense.topLeftCorner(3, 3);
+  N(0, 0) += 0.5;
+  N(0, 2) += 0.5;
+  N(2, 0) += 0.5;
+  N(2, 2) += 0.5;
+  const Eigen::Vector3d expected = N.ldlt().solve(-q.head(3));
+  EXPECT_LT((x.head(3) - expected).norm(), 1e-13 * expected.norm());
+  EXPECT_EQ(x(3), 0.0);
+}
+
 // Sets that differ from the first by a few contacts are solved by updates of one
 // factorisation (a capacitance system on the changes, the walls' terms included), on a
 // problem of each factorisation's size (simplicial LDL^T below 1500 contacts, CHOLMOD's
