@@ -6,7 +6,9 @@
 // seconds, seconds per step and per particle-step, the share of body steps that
 // factorised their iteration matrix, the share of the phases (per-body work summed
 // over bodies: assembly, factorisation, condensation; then detection and the contact
-// solve), and the peak memory so far; then one row for all levels. Below 64 disks the
+// solve), the peak memory so far, and the contact solves per step (a repeated or cut
+// attempt solves again), the active set's factorisations per solve and the contact
+// seconds per solve; then one row for all levels. Below 64 disks the
 // deposit starts at a solid fraction of at most 0.6 (a denser one cannot be placed).
 // Level 1 is the creep from the deposit to the jammed state, the dearest level of a run.
 // Usage: bench_compression [levels=3] [threads=0 (all)] [N_p list=16,64,256,1024]
@@ -50,20 +52,26 @@ namespace
             const Row         &r)
   {
     const double body_steps = double(n_particles) * (r.steps + r.cuts);
-    std::printf("%6u %5s %9.3e %7.4f %8u %6u %5u %9.2f %8.4f %9.3e %6.1f |%s %8.0f\n",
-                n_particles,
-                level,
-                P_over_E,
-                phi,
-                r.node_contacts,
-                r.steps,
-                r.cuts,
-                r.seconds,
-                r.seconds / r.steps,
-                r.seconds / (double(r.steps) * n_particles),
-                100 * r.work.body_factorisations / body_steps,
-                bench::phase_shares(r.work, 6).c_str(),
-                bench::peak_memory_mb());
+    const double solves     = std::max(1.0, double(r.work.contact_solves));
+    std::printf(
+        "%6u %5s %9.3e %7.4f %8u %6u %5u %9.2f %8.4f %9.3e %6.1f |%s %8.0f | %9.3f "
+        "%10.3f %11.4f\n",
+        n_particles,
+        level,
+        P_over_E,
+        phi,
+        r.node_contacts,
+        r.steps,
+        r.cuts,
+        r.seconds,
+        r.seconds / r.steps,
+        r.seconds / (double(r.steps) * n_particles),
+        100 * r.work.body_factorisations / body_steps,
+        bench::phase_shares(r.work, 6).c_str(),
+        bench::peak_memory_mb(),
+        r.work.contact_solves / std::max(1.0, double(r.steps)),
+        r.work.active_set_factorisations / solves,
+        r.work.contact_seconds / solves);
     std::fflush(stdout);
   }
 } // namespace
@@ -117,7 +125,7 @@ main(int argc, char **argv)
                   programme.levels[n_levels - 1],
                   threads == 0 ? dealii::MultithreadInfo::n_cores() : threads);
       std::printf("%6s %5s %9s %7s %8s %6s %5s %9s %8s %9s %6s | %6s %6s %6s %6s %6s "
-                  "%8s\n",
+                  "%8s | %9s %10s %11s\n",
                   "N_p",
                   "level",
                   "P/E",
@@ -134,7 +142,10 @@ main(int argc, char **argv)
                   "cond%",
                   "det%",
                   "cont%",
-                  "peak_MB");
+                  "peak_MB",
+                  "solves/st",
+                  "fact/solve",
+                  "s/solve");
       for (const unsigned int n : sizes)
         {
           prm.enter_subsection("Sample");

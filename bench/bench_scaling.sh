@@ -53,8 +53,10 @@ done
 summary() {
   local tag=$1
   for n in ${sizes//,/ }; do
-    awk -v n="$n" '$1 == n && $2 == "all"' "$work/$tag.$n.out" |
-      sed "s/\$/ $(( $(cat "$work/$tag.$n.mem") / 1024 ))/"
+    # (the first 18 columns, which every build prints, and the peak memory)
+    awk -v n="$n" -v mem="$(( $(cat "$work/$tag.$n.mem") / 1024 ))" \
+      '$1 == n && $2 == "all" { for (i = 1; i <= 18; ++i) printf "%s ", $i; print mem }' \
+      "$work/$tag.$n.out"
   done
 }
 echo
