@@ -138,7 +138,9 @@ namespace softgrain
 
   template <int dim>
   void
-  CellAssembly<dim>::stresses(const bool need_matrix, AssemblyStatus &status)
+  CellAssembly<dim>::stresses(const bool      need_matrix,
+                              const bool      need_measures,
+                              AssemblyStatus &status)
   {
     cell_matrix   = 0;
     cell_internal = 0;
@@ -167,22 +169,24 @@ namespace softgrain
           law.stress_and_tangent(F[q], P, A);
 
         const double JxW_q = JxW[q];
-        status.energy += (three_field ? law.isochoric_energy(F[q]) +
-                                            law.volumetric_energy(J_tilde[q]) +
-                                            p[q] * (J_minus_1[q] + 1.0 - J_tilde[q])
-                                      : law.energy(F[q])) *
-                         JxW_q;
+        if (need_measures)
+          status.energy += (three_field ? law.isochoric_energy(F[q]) +
+                                              law.volumetric_energy(J_tilde[q]) +
+                                              p[q] * (J_minus_1[q] + 1.0 - J_tilde[q])
+                                        : law.energy(F[q])) *
+                           JxW_q;
         Tensor<2, dim> JF_iT;
         if (three_field)
           JF_iT = J[q] * transpose(invert(F[q]));
 
-        const double P_size = P.norm() + law.bulk_modulus();
+        const double P_size = need_measures ? P.norm() + law.bulk_modulus() : 0.0;
         for (unsigned int i = 0; i < n_u; ++i)
           {
             const unsigned int    ci     = component[i];
             const Tensor<1, dim> &grad_i = shape_gradients[i * n_q + q];
             cell_internal(i) += (P[ci] * grad_i) * JxW_q;
-            cell_scale(i) += P_size * grad_i.norm() * JxW_q;
+            if (need_measures)
+              cell_scale(i) += P_size * grad_i.norm() * JxW_q;
             if (need_matrix)
               {
                 for (unsigned int c = 0; c < dim; ++c)

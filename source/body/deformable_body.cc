@@ -184,7 +184,7 @@ namespace softgrain
                                 Vector<double>                  *internal_force) const
   {
     return assemble_system(
-        state, load, load_factor, constraints, matrix, rhs, internal_force);
+        state, load, load_factor, constraints, matrix, rhs, internal_force, true);
   }
 
   template <int dim>
@@ -195,10 +195,11 @@ namespace softgrain
                                        const AffineConstraints<double> &constraints,
                                        SparseMatrix<double>            *matrix,
                                        Vector<double>                  *rhs,
-                                       Vector<double> *internal_force) const
+                                       Vector<double>                  *internal_force,
+                                       const bool                       measures) const
   {
     return assemble_system(
-        state, load, load_factor, constraints, matrix, rhs, internal_force);
+        state, load, load_factor, constraints, matrix, rhs, internal_force, measures);
   }
 
   template <int dim>
@@ -210,7 +211,8 @@ namespace softgrain
                                        const AffineConstraints<double> &constraints,
                                        MatrixType                      *matrix,
                                        Vector<double>                  *rhs,
-                                       Vector<double> *internal_force) const
+                                       Vector<double>                  *internal_force,
+                                       const bool                       measures) const
   {
     const bool three_field = fe_parameters.formulation == Formulation::three_field;
     const bool need_matrix =
@@ -263,7 +265,7 @@ namespace softgrain
         if (three_field &&
             !c.volumetric_fields(cell_state.begin() + cell_index * 2 * n_p, status))
           return status;
-        c.stresses(need_matrix, status);
+        c.stresses(need_matrix, measures, status);
         if (load.body_force != nullptr)
           {
             load_values->reinit(cell);
@@ -299,10 +301,13 @@ namespace softgrain
               }
 
         std::copy(c.dof_indices, c.dof_indices + n_u, local_dofs.begin());
-        for (unsigned int i = 0; i < n_u; ++i)
-          status.energy -= c.cell_rhs(i) * state(local_dofs[i]); // dead-load work
+        if (measures)
+          {
+            for (unsigned int i = 0; i < n_u; ++i)
+              status.energy -= c.cell_rhs(i) * state(local_dofs[i]); // dead-load work
+            status.force_scale += c.cell_scale.norm_sqr();
+          }
         c.cell_rhs -= c.cell_internal;
-        status.force_scale += c.cell_scale.norm_sqr();
         if (internal_force)
           internal_force->add(local_dofs, c.cell_internal);
         if (unconstrained)

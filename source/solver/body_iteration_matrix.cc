@@ -1,5 +1,7 @@
 #include <softgrain/solver/body_iteration_matrix.h>
 
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
 #include <algorithm>
 
 namespace softgrain
@@ -12,6 +14,24 @@ namespace softgrain
     /// The mass shifts tried: 1, then this factor times the previous.
     constexpr double mass_shift_growth = 4;
   } // namespace
+
+  void
+  copy_nonzero_entries(const SparseMatrix<double> &full,
+                       SparsityPattern            &pattern,
+                       SparseMatrix<double>       &compact)
+  {
+    DynamicSparsityPattern nonzero(full.m(), full.n());
+    for (unsigned int row = 0; row < full.m(); ++row)
+      for (auto e = full.begin(row); e != full.end(row); ++e)
+        if (e->value() != 0.0)
+          nonzero.add(row, e->column());
+    pattern.copy_from(nonzero);
+    compact.reinit(pattern);
+    for (unsigned int row = 0; row < full.m(); ++row)
+      for (auto e = full.begin(row); e != full.end(row); ++e)
+        if (e->value() != 0.0)
+          compact.set(row, e->column(), e->value());
+  }
 
   BodyIterationMatrix::BodyIterationMatrix(const SparsityPattern      &pattern,
                                            const SparseMatrix<double> &mass_,
@@ -29,8 +49,24 @@ namespace softgrain
   {
     matrix.copy_from(K);
     matrix *= stiffness_coefficient;
-    matrix.add(mass_coefficient, *mass);
+    add_mass(mass_coefficient);
     rotation_scale = 0;
+  }
+
+  void
+  BodyIterationMatrix::add_mass(const double factor)
+  {
+    // M's entries are a subsequence of A's in each row
+    for (unsigned int row = 0; row < matrix.m(); ++row)
+      {
+        auto a = matrix.begin(row);
+        for (auto m = mass->begin(row); m != mass->end(row); ++m)
+          {
+            while (a->column() != m->column())
+              ++a;
+            a->value() += factor * m->value();
+          }
+      }
   }
 
   void
@@ -124,7 +160,7 @@ namespace softgrain
         const double next = shift == 0 ? 1.0 : mass_shift_growth * shift;
         if (next > max_mass_shift)
           return false; // an indefinite A makes W indefinite too
-        matrix.add(next - shift, *mass);
+        add_mass(next - shift);
         shift = next;
         ++shifts;
       }

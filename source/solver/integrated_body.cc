@@ -60,13 +60,21 @@ namespace softgrain
       return vertices;
     }
 
-    /// assembles the consistent mass matrix into @p mass and returns M 1
+    /// assembles the consistent mass matrix, keeps its nonzero entries in @p pattern
+    /// and @p mass, and returns M 1. The body's pattern couples both components of
+    /// every pair of nodes, the mass only equal ones: half of its entries are zeros,
+    /// which cost a product as much as the others (M v is formed three times per
+    /// step). The entries keep their order in each row (diagonal first), so a
+    /// product sums the same terms in the same order: the same bits.
     Vector<double>
     assemble_mass(const DeformableBody<2> &body,
                   const double             density,
+                  SparsityPattern         &pattern,
                   SparseMatrix<double>    &mass)
     {
-      body.assemble_mass_matrix(density, mass);
+      SparseMatrix<double> full;
+      body.assemble_mass_matrix(density, full);
+      copy_nonzero_entries(full, pattern, mass);
       Vector<double> ones(body.n_dofs()), lumped(body.n_dofs());
       ones = 1.0;
       mass.vmult(lumped, ones);
@@ -80,7 +88,7 @@ namespace softgrain
       : deformable(&body)
       , boundary_nodes(counter_clockwise_boundary(body))
       // mass is constructed before lumped_mass (declaration order) and filled here
-      , lumped_mass(assemble_mass(body, density, mass))
+      , lumped_mass(assemble_mass(body, density, mass_pattern, mass))
       , rigid(body, lumped_mass)
       , iteration_matrix(body.sparsity_pattern(), mass, rigid)
       , reuse(body)
@@ -147,12 +155,24 @@ namespace softgrain
     return k;
   }
 
+  const Vector<double> &
+  IntegratedBody::accepted_momentum() const
+  {
+    // the velocity may also be set from outside (initial conditions, checkpoints)
+    if (momentum_of.size() != accepted_velocity.size() ||
+        !(momentum_of == accepted_velocity))
+      {
+        momentum.reinit(accepted_velocity.size());
+        mass.vmult(momentum, accepted_velocity);
+        momentum_of = accepted_velocity;
+      }
+    return momentum;
+  }
+
   double
   IntegratedBody::kinetic_energy() const
   {
-    Vector<double> Mv(accepted_velocity.size());
-    mass.vmult(Mv, accepted_velocity);
-    return 0.5 * (accepted_velocity * Mv);
+    return 0.5 * (accepted_velocity * accepted_momentum());
   }
 
   void
@@ -257,7 +277,8 @@ namespace softgrain
         constraints,
         keep ? nullptr : &tangent, // a kept factorisation's tangent if keep
         &rhs,
-        settings.rotation_load_stiffness && !keep ? &internal_force : nullptr);
+        settings.rotation_load_stiffness && !keep ? &internal_force : nullptr,
+        false); // no energy, no force scale: a step reads neither
     if (!status.admissible)
       {
         admissible = false;
@@ -268,13 +289,26 @@ namespace softgrain
     max_J = status.max_J;
     // rhs = -f_int(u+) (three-field: condensed); the step's residual
     //   R = M (v - v+) + h theta (-f_int+) + h (1 - theta) previous_force - h C v+
-    Vector<double> tmp(u.size()), diff(v0);
-    diff -= v;
-    mass.vmult(residual, diff);
+    // at a step's first iterate v = v0: the inertial term is zero and M v is the
+    // accepted momentum, which the last step's kinetic energy formed (the same
+    // products, so the same bits, without two of a step's three M v)
+    Vector<double> tmp(u.size());
+    const bool     at_start = v == v0;
+    if (at_start)
+      residual = 0;
+    else
+      {
+        Vector<double> diff(v0);
+        diff -= v;
+        mass.vmult(residual, diff);
+      }
     residual.add(h * theta, rhs, h * (1 - theta), previous_force);
     if (settings.mass_damping > 0)
       {
-        mass.vmult(tmp, v);
+        if (at_start)
+          tmp = accepted_momentum();
+        else
+          mass.vmult(tmp, v);
         residual.add(-h * settings.mass_damping, tmp);
       }
     if (settings.stiffness_damping > 0)
@@ -362,7 +396,8 @@ namespace softgrain
                                   deformable->hanging_node_constraints(),
                                   nullptr,
                                   &previous_force,
-                                  nullptr);
+                                  nullptr,
+                                  false);
   }
 
   void

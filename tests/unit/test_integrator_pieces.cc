@@ -1083,6 +1083,93 @@ TEST(BodyIterationMatrix, SolveEqualsADenseSolve)
   EXPECT_LT(relative_difference(A.solve_unturned(b), expected), 1e-10);
 }
 
+// Without the measures (the energy and force scale that only the static solver reads),
+// a body's assembly gives the same residual, internal force and tangent to the bit, for
+// both formulations, and a status without them.
+TEST(DeformableBody, AssemblyWithoutMeasuresIsTheSameToTheBit)
+{
+  for (const Formulation formulation :
+       {Formulation::displacement, Formulation::three_field})
+    {
+      Disk                 disk(formulation);
+      const Vector<double> u = disk.interpolate([](const Point<2> &x) {
+        return Tensor<1, 2>({0.05 * x[0] * x[1] - 0.02 * x[1], 0.03 * x[0] * x[0]});
+      });
+      SparseMatrix<double> K_with(disk.body.sparsity_pattern()),
+          K_without(disk.body.sparsity_pattern());
+      Vector<double> rhs_with(disk.n), rhs_without(disk.n), f_with(disk.n),
+          f_without(disk.n);
+      const auto          &constraints = disk.body.hanging_node_constraints();
+      const AssemblyStatus with        = disk.body.assemble_serial(
+          u, DeadLoad<2>(), 0.0, constraints, &K_with, &rhs_with, &f_with, true);
+      const AssemblyStatus without = disk.body.assemble_serial(u,
+                                                               DeadLoad<2>(),
+                                                               0.0,
+                                                               constraints,
+                                                               &K_without,
+                                                               &rhs_without,
+                                                               &f_without,
+                                                               false);
+      ASSERT_TRUE(with.admissible);
+      ASSERT_TRUE(without.admissible);
+      EXPECT_GT(with.energy, 0.0);
+      EXPECT_GT(with.force_scale, 0.0);
+      EXPECT_EQ(without.energy, 0.0);
+      EXPECT_EQ(without.force_scale, 0.0);
+      EXPECT_EQ(without.min_J, with.min_J);
+      EXPECT_EQ(without.max_J, with.max_J);
+      for (unsigned int i = 0; i < disk.n; ++i)
+        {
+          ASSERT_EQ(rhs_without(i), rhs_with(i)) << "rhs " << i;
+          ASSERT_EQ(f_without(i), f_with(i)) << "f_int " << i;
+        }
+      for (unsigned int row = 0; row < disk.n; ++row)
+        for (auto a = K_with.begin(row), b = K_without.begin(row); a != K_with.end(row);
+             ++a, ++b)
+          ASSERT_EQ(a->value(), b->value()) << "K(" << row << ", " << a->column() << ")";
+    }
+}
+
+// The mass matrix on the body's pattern is half zeros (the pattern couples both
+// components of every pair of nodes, the mass only equal ones). Its nonzero entries on
+// a pattern of their own give the same products and, as the mass of the iteration
+// matrix (also shifted by it), the same solves, to the bit.
+TEST(BodyIterationMatrix, NonzeroMassEntriesGiveTheSameBits)
+{
+  const Disk           disk;
+  SparsityPattern      pattern;
+  SparseMatrix<double> compact;
+  copy_nonzero_entries(disk.M, pattern, compact);
+  EXPECT_LT(compact.n_nonzero_elements(), 0.6 * disk.M.n_nonzero_elements());
+  std::mt19937                           generator(11);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  Vector<double> v(disk.n), full_product(disk.n), compact_product(disk.n);
+  for (auto &value : v)
+    value = uniform(generator);
+  disk.M.vmult(full_product, v);
+  compact.vmult(compact_product, v);
+  for (unsigned int i = 0; i < disk.n; ++i)
+    ASSERT_EQ(full_product(i), compact_product(i)) << "row " << i;
+
+  const double          c = 0.01;
+  const Eigen::MatrixXd b = random_matrix(generator, disk.n, 2);
+  for (const double mass_coefficient : {1.0, -0.5})
+    {
+      BodyIterationMatrix A_full(disk.body.sparsity_pattern(), disk.M, *disk.rigid);
+      BodyIterationMatrix A_compact(disk.body.sparsity_pattern(), compact, *disk.rigid);
+      A_full.assemble(disk.K, c, mass_coefficient);
+      A_compact.assemble(disk.K, c, mass_coefficient);
+      unsigned int shifts_full = 0, shifts_compact = 0;
+      ASSERT_TRUE(A_full.factorise(10, shifts_full));
+      ASSERT_TRUE(A_compact.factorise(10, shifts_compact));
+      EXPECT_EQ(shifts_full, mass_coefficient < 0 ? 1u : 0u);
+      EXPECT_EQ(shifts_compact, shifts_full);
+      const Eigen::MatrixXd x_full = A_full.solve(b), x_compact = A_compact.solve(b);
+      EXPECT_EQ((x_full - x_compact).cwiseAbs().maxCoeff(), 0.0)
+          << "mass coefficient " << mass_coefficient;
+    }
+}
+
 // The rotation term a g g^T, g = M r / (r^T M r), is applied by Sherman-Morrison on the
 // factor of A: the solve equals a dense solve of A + a g g^T, and the term stiffens
 // exactly the rotation (r^T (A + a g g^T) r = r^T A r + a).

@@ -100,10 +100,12 @@ namespace softgrain
     /// false where J~ <= 0
     bool
     volumetric_fields(const double *cell_fields, AssemblyStatus &status);
-    /// cell_internal, cell_scale, the tangent (with @p need_matrix, symmetric) and G;
-    /// cell_matrix and cell_rhs are reset
+    /// cell_internal, the tangent (with @p need_matrix, symmetric) and G; with
+    /// @p need_measures also cell_scale and the energy into @p status (the static
+    /// solver's round-off floor and line search; the time integrator reads neither,
+    /// and they cost a third of a residual); cell_matrix and cell_rhs are reset
     void
-    stresses(bool need_matrix, AssemblyStatus &status);
+    stresses(bool need_matrix, bool need_measures, AssemblyStatus &status);
     /// three-field: K += G H G^T (with @p need_matrix), cell_rhs -= G (H r_J + r_p),
     /// and G, H, r_J, r_p into @p cache (cache_size() values)
     void

@@ -140,7 +140,9 @@ namespace softgrain
              Vector<double>                  *internal_force) const;
 
     /// The same into a serial deal.II matrix with sparsity_pattern(): no MPI, no
-    /// Trilinos, so bodies can be assembled concurrently on several threads.
+    /// Trilinos, so bodies can be assembled concurrently on several threads. Without
+    /// @p measures the status has no energy and no force_scale (zero), which only
+    /// the static solver reads; the rest is the same to the bit.
     AssemblyStatus
     assemble_serial(const Vector<double>            &state,
                     const DeadLoad<dim>             &load,
@@ -148,7 +150,8 @@ namespace softgrain
                     const AffineConstraints<double> &constraints,
                     SparseMatrix<double>            *matrix,
                     Vector<double>                  *rhs,
-                    Vector<double>                  *internal_force) const;
+                    Vector<double>                  *internal_force,
+                    bool                             measures = true) const;
 
     /// The sparsity of the displacement system as a serial pattern.
     const SparsityPattern &
@@ -246,7 +249,8 @@ namespace softgrain
                     const AffineConstraints<double> &constraints,
                     MatrixType                      *matrix,
                     Vector<double>                  *rhs,
-                    Vector<double>                  *internal_force) const;
+                    Vector<double>                  *internal_force,
+                    bool                             measures) const;
     template <typename MatrixType>
     void
     assemble_mass(double density, MatrixType &mass) const;

@@ -21,10 +21,21 @@ namespace softgrain
   ///   rotation of the body since A_f was assembled.
   /// Where A (+ a g g^T) is not positive definite it is shifted by s M, s = 1, 4, 16,
   /// ... up to a bound.
+  /// The nonzero entries of the square matrix @p full on a pattern of their own
+  /// (@p pattern, @p compact), in @p full's order in each row (diagonal first): a
+  /// product with @p compact sums the same nonzero terms in the same order, so it
+  /// gives the same numbers as one with @p full.
+  void
+  copy_nonzero_entries(const SparseMatrix<double> &full,
+                       SparsityPattern            &pattern,
+                       SparseMatrix<double>       &compact);
+
   class BodyIterationMatrix
   {
   public:
-    /// @p mass and @p rigid must outlive this object; @p pattern is the body's.
+    /// @p mass and @p rigid must outlive this object; @p pattern is the body's, and
+    /// @p mass's pattern holds some of its entries, in its order in each row (the
+    /// body's pattern itself, or its nonzero entries).
     BodyIterationMatrix(const SparsityPattern      &pattern,
                         const SparseMatrix<double> &mass,
                         const RigidMotion          &rigid);
@@ -88,6 +99,10 @@ namespace softgrain
     }
 
   private:
+    /// A += @p factor M, entry by entry (the same sums as SparseMatrix::add(), which
+    /// needs M on A's pattern)
+    void
+    add_mass(double factor);
     /// copies A's values into Eigen's matrix (its pattern analysed at the first call)
     void
     copy_to_eigen();

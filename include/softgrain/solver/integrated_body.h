@@ -177,14 +177,20 @@ namespace softgrain
     /// chain of faces: then the mortar discretisation says so)
     BoundaryCurve        curve;
     std::string          no_curve;
-    SparseMatrix<double> tangent, mass;
+    SparseMatrix<double> tangent;
+    SparsityPattern      mass_pattern; ///< the mass matrix's nonzero entries
+    SparseMatrix<double> mass;
     Vector<double>       lumped_mass;
     RigidMotion          rigid;
     BodyIterationMatrix  iteration_matrix;
     TangentReuse         reuse;
     ComplianceCache      compliance;
     Vector<double>       accepted_velocity, previous_force;
-    Vector<double>       internal_force; ///< raw f_int at the iterate (rotation term)
+    /// M v of the accepted velocity, and the velocity it was formed from
+    mutable Vector<double> momentum, momentum_of;
+    const Vector<double>                &
+    accepted_momentum() const;
+    Vector<double> internal_force; ///< raw f_int at the iterate (rotation term)
     // the current attempt
     Vector<double>  u0, v0, cells0, f0, v, dv_free;
     Eigen::MatrixXd compliance_columns; ///< A^-1 e for both DoFs of each contact node
