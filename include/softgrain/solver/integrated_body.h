@@ -170,6 +170,9 @@ namespace softgrain
     /// the iteration matrix (with the rotation term) from the tangent, factorised
     bool
     factorise(const Step &step);
+    /// M v of the accepted velocity (formed again where that velocity changed)
+    const Vector<double> &
+    accepted_momentum() const;
 
     DeformableBody<2>                           *deformable;
     std::vector<DeformableBody<2>::BoundaryNode> boundary_nodes;
@@ -188,9 +191,7 @@ namespace softgrain
     Vector<double>       accepted_velocity, previous_force;
     /// M v of the accepted velocity, and the velocity it was formed from
     mutable Vector<double> momentum, momentum_of;
-    const Vector<double>                &
-    accepted_momentum() const;
-    Vector<double> internal_force; ///< raw f_int at the iterate (rotation term)
+    Vector<double>         internal_force; ///< raw f_int at the iterate (rotation term)
     // the current attempt
     Vector<double>  u0, v0, cells0, f0, v, dv_free;
     Eigen::MatrixXd compliance_columns; ///< A^-1 e for both DoFs of each contact node
