@@ -12,15 +12,6 @@
 
 namespace softgrain
 {
-  /// A body's Moreau-Jean iteration matrix A = c_M M + c_K K_t, its sparse LDL^T
-  /// factorisation (Eigen's: thread-safe, no MPI, and faster than KLU on bodies of a
-  /// few thousand DoFs) and two corrections applied in the solves:
-  /// - the rotation term a g g^T (Rotation load stiffness), by Sherman-Morrison, so
-  ///   the sparse factor is kept;
-  /// - the frame of a kept factorisation: solves with A = Q A_f Q^T, Q the rigid
-  ///   rotation of the body since A_f was assembled.
-  /// Where A (+ a g g^T) is not positive definite it is shifted by s M, s = 1, 4, 16,
-  /// ... up to a bound.
   /// The nonzero entries of the square matrix @p full on a pattern of their own
   /// (@p pattern, @p compact), in @p full's order in each row (diagonal first): a
   /// product with @p compact sums the same nonzero terms in the same order, so it
@@ -30,6 +21,15 @@ namespace softgrain
                        SparsityPattern            &pattern,
                        SparseMatrix<double>       &compact);
 
+  /// A body's Moreau-Jean iteration matrix A = c_M M + c_K K_t, its sparse LDL^T
+  /// factorisation (Eigen's: thread-safe, no MPI, and faster than KLU on bodies of a
+  /// few thousand DoFs) and two corrections applied in the solves:
+  /// - the rotation term a g g^T (Rotation load stiffness), by Sherman-Morrison, so
+  ///   the sparse factor is kept;
+  /// - the frame of a kept factorisation: solves with A = Q A_f Q^T, Q the rigid
+  ///   rotation of the body since A_f was assembled.
+  /// Where A (+ a g g^T) is not positive definite it is shifted by s M, s = 1, 4, 16,
+  /// ... up to a bound.
   class BodyIterationMatrix
   {
   public:
