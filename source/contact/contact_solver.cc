@@ -32,6 +32,16 @@ namespace softgrain
         Integer(1, 1000),
         "NLGS sweeps between two evaluations of the natural-map error [-].");
     prm.declare_entry(
+        "Progress window",
+        "500",
+        Integer(0, 100000000),
+        "NLGS sweeps without a new lowest error after which a solve stops "
+        "unconverged (the step is cut, as after 'Max iterations'), unless its error is "
+        "within 3x of the tolerance; 0: never. At N_p = 1500, mu = 0.8 the NLGS's "
+        "failures wandered at an error of 1e-4 from sweep 200 to 20000, where the "
+        "converging solves of its last level had a new lowest error at least every 500 "
+        "sweeps (doc/contact.md, \"Stalled sweeps\") [-].");
+    prm.declare_entry(
         "Method",
         "auto",
         dealii::Patterns::Selection("nlgs|lemke|auto"),
@@ -88,6 +98,7 @@ namespace softgrain
     nlgs.max_iterations       = prm.get_integer("Max iterations");
     nlgs.relaxation           = prm.get_double("Relaxation");
     nlgs.check_interval       = prm.get_integer("Error check interval");
+    nlgs.progress_window      = prm.get_integer("Progress window");
     const std::string chosen  = prm.get("Method");
     method                    = chosen == "nlgs"    ? Method::nlgs
                                 : chosen == "lemke" ? Method::lemke

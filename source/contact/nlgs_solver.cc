@@ -82,6 +82,26 @@ namespace softgrain
         return result;
       }
 
+    // a solve whose lowest error has not fallen for progress_window sweeps has failed
+    // (at N_p = 1500, mu = 0.8, P/E = 0.5 the failures wandered at 1e-4..7e-4 from
+    // sweep 200 to 20000, 40 s each, with a new lowest error every few thousand
+    // sweeps; each converging solve of that level had one at least every 500). Not
+    // within 3x of the tolerance: there a solve may still meet it at once (solves sat
+    // at 1.2-1.3e-5 for 3000 sweeps and then met 1e-5), and a step given up costs a
+    // cut and a level of small steps.
+    double       lowest       = result.error;
+    unsigned int lowest_sweep = 0;
+    const auto   stagnated    = [&](const unsigned int sweep) {
+      if (result.error < lowest)
+        {
+          lowest       = result.error;
+          lowest_sweep = sweep;
+          return false;
+        }
+      return settings.progress_window > 0 && lowest > 3 * settings.tolerance &&
+             sweep - lowest_sweep >= settings.progress_window;
+    };
+
     const double omega = settings.relaxation;
     for (unsigned int sweep = 1; sweep <= settings.max_iterations; ++sweep)
       {
@@ -125,6 +145,11 @@ namespace softgrain
             if (result.error <= settings.tolerance)
               {
                 result.converged = true;
+                break;
+              }
+            if (stagnated(sweep))
+              {
+                result.given_up = true;
                 break;
               }
           }

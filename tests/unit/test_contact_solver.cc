@@ -691,3 +691,89 @@ TEST(ActiveSet, FrictionlessProblemsSolvedExactlyAsByLemke)
   Eigen::VectorXd r, u;
   EXPECT_FALSE(ActiveSetSolver::solve(frictional, r, u, 1e-12).converged);
 }
+
+namespace
+{
+  /// 12 contacts, 5 of them on a light wall (rank-one term 1e3 against W ~ 2, pressed
+  /// by its free flight): the NLGS converges slowly (6780 sweeps to 1e-10), its error
+  /// falling all the way
+  FrictionContactProblem
+  slow_wall_problem()
+  {
+    std::mt19937                           generator(5);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    const std::vector<unsigned int>        on_wall{0, 2, 5, 7, 11};
+    FrictionContactProblem                 problem;
+    problem.n_contacts = 12;
+    problem.W          = random_banded_spd(generator, 24, 5, 2.0).sparseView();
+    problem.rank_one   = {{1e3, on_wall}};
+    problem.q.resize(24);
+    problem.mu = Eigen::VectorXd::Constant(12, 0.3);
+    for (unsigned int i = 0; i < 12; ++i)
+      {
+        problem.q(2 * i)     = uniform(generator) - 0.3;
+        problem.q(2 * i + 1) = uniform(generator);
+      }
+    for (const unsigned int i : on_wall)
+      problem.q(2 * i) -= 1e3;
+    return problem;
+  }
+} // namespace
+
+// The progress window stops only solves whose error has stopped falling: a slow solve
+// is the same to the bit with and without it, and one given too few sweeps runs to
+// the last of them.
+TEST(Nlgs, ProgressWindowLeavesASlowSolveAlone)
+{
+  const FrictionContactProblem problem = slow_wall_problem();
+  NlgsSolver::Parameters       sweeps;
+  sweeps.tolerance      = 1e-10;
+  sweeps.max_iterations = 1000000;
+  sweeps.check_interval = 10;
+  Eigen::VectorXd r_plain, u_plain, r_window, u_window;
+  const auto      plain = NlgsSolver(sweeps).solve(problem, r_plain, u_plain);
+  ASSERT_TRUE(plain.converged);
+  const unsigned int needed = plain.iterations;
+  ASSERT_GT(needed, 2000u); // slow, as the test wants it
+
+  sweeps.progress_window = 200;
+  const auto windowed    = NlgsSolver(sweeps).solve(problem, r_window, u_window);
+  EXPECT_TRUE(windowed.converged);
+  EXPECT_FALSE(windowed.given_up);
+  EXPECT_EQ(windowed.iterations, needed);
+  EXPECT_EQ(r_window, r_plain);
+
+  sweeps.max_iterations = needed / 4;
+  Eigen::VectorXd r_short, u_short;
+  const auto      short_of = NlgsSolver(sweeps).solve(problem, r_short, u_short);
+  EXPECT_FALSE(short_of.converged);
+  EXPECT_FALSE(short_of.given_up);
+  EXPECT_EQ(short_of.iterations, needed / 4);
+}
+
+// A Delassus operator of 4 free nodes and 10 contacts between them (rank 8 of 20,
+// mu = 0.8, tests/data): the NLGS wanders at an error of 0.1 and never converges; the
+// progress window stops it where its lowest error has not fallen for the window.
+TEST(Nlgs, ProgressWindowStopsAWanderingSolve)
+{
+  const FrictionContactProblem problem = read_fc2d(
+      std::string(SOFTGRAIN_SOURCE_DIR) + "/tests/data/nlgs_stall_10_contacts.dat");
+  ASSERT_EQ(problem.n_contacts, 10u);
+  NlgsSolver::Parameters sweeps;
+  sweeps.tolerance      = 1e-8;
+  sweeps.max_iterations = 20000;
+  sweeps.check_interval = 10;
+  Eigen::VectorXd r, u;
+  const auto      plain = NlgsSolver(sweeps).solve(problem, r, u);
+  EXPECT_FALSE(plain.converged);
+  EXPECT_EQ(plain.iterations, 20000u);
+  EXPECT_GT(plain.error, 1e-2);
+
+  sweeps.progress_window = 500;
+  r.resize(0);
+  const auto windowed = NlgsSolver(sweeps).solve(problem, r, u);
+  EXPECT_FALSE(windowed.converged);
+  EXPECT_TRUE(windowed.given_up);
+  EXPECT_LE(windowed.iterations, 1500u);
+  EXPECT_GE(windowed.iterations, 500u);
+}
