@@ -1,5 +1,7 @@
 #include <softgrain/contact/contact_candidate.h>
 
+#include <algorithm>
+
 namespace softgrain
 {
   ContactCandidate
@@ -53,6 +55,53 @@ namespace softgrain
   node_antagonist(const Contact &c)
   {
     return {c.body, c.node, c.wall >= 0 ? c.wall : -1 - static_cast<int>(c.other)};
+  }
+
+  ContactCandidate
+  blended_row(const ContactCandidate &previous,
+              const ContactCandidate &next,
+              const double            weight)
+  {
+    if (weight == 1)
+      return next;
+    // per node (body, node): sum of the weighted vector coefficients
+    std::vector<ContactTerm> sum;
+    const auto               add = [&](const ContactCandidate &row, const double w) {
+      for (unsigned int k = 0; k < row.n_terms; ++k)
+        {
+          const ContactTerm  &term = row.terms[k];
+          const Tensor<1, 2> &n    = row.term_directions(k).first;
+          auto same = std::find_if(sum.begin(), sum.end(), [&](const auto &t) {
+            return t.body == term.body && t.node == term.node;
+          });
+          if (same == sum.end())
+            {
+              sum.push_back({term.body, term.node, 0.0, Tensor<1, 2>()});
+              same = sum.end() - 1;
+            }
+          same->normal += w * term.coefficient * n;
+        }
+    };
+    add(previous, 1 - weight);
+    add(next, weight);
+    if (sum.size() > ContactCandidate::max_terms)
+      return next;
+    ContactCandidate blend  = next;
+    blend.gap0              = (1 - weight) * previous.gap0 + weight * next.gap0;
+    blend.pointwise_normals = true;
+    blend.n_terms           = 0;
+    for (const auto &t : sum)
+      {
+        const double length = t.normal.norm();
+        if (length == 0)
+          continue;
+        blend.terms[blend.n_terms++] = {t.body, t.node, length, t.normal / length};
+      }
+    const Tensor<1, 2> n =
+        (1 - weight) * previous.contact.normal + weight * next.contact.normal;
+    blend.contact.normal = n / n.norm();
+    blend.contact.xi     = (1 - weight) * previous.contact.xi + weight * next.contact.xi;
+    return blend;
   }
 
   void

@@ -80,6 +80,16 @@ namespace softgrain
         "the step. Points to curve's midpoint rows take the dips deeper than half of "
         "it [-].");
     prm.declare_entry(
+        "Relinearisation weight",
+        "0.5",
+        Patterns::Double(0.05, 1),
+        "A repeated step's row of a contact is this weight times its linearisation at "
+        "the end state of the attempt before plus the rest times that attempt's row "
+        "(under-relaxation). 1: the end state's alone, which made a node on a "
+        "turning master segment jump between two end states from repeat to repeat, "
+        "so that most repeated steps of frictionless packings at P/E > 0.01 ended "
+        "still too deep and were cut [-].");
+    prm.declare_entry(
         "Tangent reuse tolerance",
         "0",
         Patterns::Double(0, 0.1),
@@ -111,6 +121,7 @@ namespace softgrain
     newton_tolerance        = prm.get_double("Newton tolerance");
     alert_distance          = prm.get_double("Alert distance");
     maximum_penetration     = prm.get_double("Maximum penetration");
+    relinearisation_weight  = prm.get_double("Relinearisation weight");
     tangent_reuse           = prm.get_double("Tangent reuse tolerance");
     prm.leave_subsection();
   }

@@ -68,6 +68,17 @@ namespace
       std::filesystem::create_directories(output);
     return scene.compress(write_files);
   }
+
+  /// compress() of @p levels with one line of subsection Time integration set
+  /// (@p setting: "Name = value"), nothing written
+  std::vector<IsotropicCompressionScene::LevelResult>
+  compress_with_time_integration(const std::string &levels, const std::string &setting)
+  {
+    return compress(levels,
+                    0,
+                    std::filesystem::temp_directory_path() / "softgrain_compression",
+                    "subsection Time integration\n set " + setting + "\nend\n");
+  }
 } // namespace
 
 namespace
@@ -123,6 +134,30 @@ TEST(IsotropicCompression, FrictionlessReachesHalfTheYoungModulus)
   expect_equilibrium_checks(levels, 1e-2);
   EXPECT_GT(levels.back().phi, 0.96);
   EXPECT_LT(levels.back().phi, 1.0);
+}
+
+// The repeats of a step whose end state penetrates: with each repeat's rows blended
+// half and half with the attempt's (Time integration/Relinearisation weight = 0.5) the
+// repeats settle and no step of the frictionless 9-disk sample to P/E = 0.5 is cut
+// (deepest end state 1.1e-3 d over all steps); with the end state's rows alone (weight
+// 1, the rule before) a node went back and forth between two end states from repeat
+// to repeat, and levels 6-7 cut 7 steps (4.6e-3 d).
+TEST(IsotropicCompression, BlendedRelinearisationsSettleTheRepeats)
+{
+  const std::string programme = "1e-4, 1e-3, 1e-2, 4e-2, 0.15, 0.3, 0.5";
+  const auto        blended   = compress(programme, 0);
+  const auto        alone =
+      compress_with_time_integration(programme, "Relinearisation weight = 1");
+  ASSERT_EQ(blended.size(), 7u);
+  ASSERT_EQ(alone.size(), 7u);
+  expect_equilibrium_checks(blended, 2e-3);
+  unsigned int cuts_alone = 0;
+  for (std::size_t l = 0; l < blended.size(); ++l)
+    {
+      EXPECT_EQ(blended[l].run.cuts, 0u) << "level " << l + 1;
+      cuts_alone += alone[l].run.cuts;
+    }
+  EXPECT_GT(cuts_alone, 0u);
 }
 
 namespace
@@ -261,10 +296,7 @@ TEST(IsotropicCompression, KeptFactorisationsReachTheSameEquilibria)
   const std::string levels = "1e-4, 1e-3, 1e-2, 4e-2";
   const auto        kept   = compress(levels, 0);
   const auto        fresh =
-      compress(levels,
-               0,
-               std::filesystem::temp_directory_path() / "softgrain_compression",
-               "subsection Time integration\n set Tangent reuse tolerance = 0\nend\n");
+      compress_with_time_integration(levels, "Tangent reuse tolerance = 0");
   ASSERT_EQ(kept.size(), 4u);
   ASSERT_EQ(fresh.size(), 4u);
   expect_equilibrium_checks(kept, 1e-2);

@@ -869,6 +869,51 @@ TEST(ContactKey, MergeReplacesTheSameKeyAndAppendsNewOnes)
   EXPECT_EQ(into.size(), 4u);
 }
 
+// A repeated step's row blended with the attempt's (blended_row): for any nodal
+// velocities the blend's normal and tangential values are (1 - w) times the first row's
+// plus w times the second's, for rows of one node against one segment whose
+// xi and normal differ (the master turned by 3 degrees between the two states); the
+// blend of a row with itself is that row; w = 1 gives the second row itself.
+TEST(ContactKey, BlendedRowIsTheWeightedSumOfTheTwoLinearisations)
+{
+  const auto row = [](const double xi, const double angle, const double gap0) {
+    const Tensor<1, 2> normal({std::cos(angle), std::sin(angle)});
+    ContactCandidate   c = ContactCandidate::against_body(1, 3, 2, 5, xi, normal, 0);
+    c.gap0               = gap0;
+    c.n_terms            = 3;
+    c.terms[0]           = {1, 3, 1.0, {}};
+    c.terms[1]           = {2, 5, -(1 - xi), {}};
+    c.terms[2]           = {2, 6, -xi, {}};
+    return c;
+  };
+  const ContactCandidate a = row(0.49, -2.55, -1e-3), b = row(0.62, -2.60, 4e-4);
+  const auto             velocity = [](const ContactTerm &t) {
+    return Tensor<1, 2>(
+        {std::sin(1.0 + t.body + 0.7 * t.node), std::cos(2.0 * t.body - 0.3 * t.node)});
+  };
+  for (const double w : {0.5, 0.3})
+    {
+      const ContactCandidate blend = blended_row(a, b, w);
+      const auto [an, at]          = a.normal_and_tangent(velocity);
+      const auto [bn, bt]          = b.normal_and_tangent(velocity);
+      const auto [n, t]            = blend.normal_and_tangent(velocity);
+      EXPECT_NEAR(n, (1 - w) * an + w * bn, 1e-15);
+      EXPECT_NEAR(t, (1 - w) * at + w * bt, 1e-15);
+      EXPECT_NEAR(blend.gap0, (1 - w) * a.gap0 + w * b.gap0, 1e-18);
+      EXPECT_EQ(blend.n_terms, 3u);
+      EXPECT_NEAR(blend.contact.normal.norm(), 1, 1e-15);
+      EXPECT_EQ(contact_key(blend.contact), contact_key(b.contact));
+    }
+  const auto [an, at] = a.normal_and_tangent(velocity);
+  const auto [n, t]   = blended_row(a, a, 0.5).normal_and_tangent(velocity);
+  EXPECT_NEAR(n, an, 1e-15);
+  EXPECT_NEAR(t, at, 1e-15);
+  const ContactCandidate same = blended_row(a, b, 1);
+  EXPECT_EQ(same.gap0, b.gap0);
+  EXPECT_FALSE(same.pointwise_normals);
+  EXPECT_EQ(same.contact.xi, b.contact.xi);
+}
+
 // ======================================================================= rigid motion
 
 // Procrustes: the rigid image (rotation by 0.4 about (0.3, -0.2), translation (0.05,

@@ -162,6 +162,17 @@ namespace softgrain
   merge_by_key(std::vector<ContactCandidate>       &into,
                const std::vector<ContactCandidate> &from);
 
+  /// The row (1 - @p weight) @p previous + @p weight @p next of two linearisations of
+  /// one contact's gap (the same key): gap offsets and, per node, the vector
+  /// coefficients c_k n_k blended, held as pointwise normals; the contact's normal and
+  /// xi blended too. A repeated step's rows under-relaxed this way stop the period-two
+  /// cycle of a node on a turning master segment (doc/contact.md, "Repeated and
+  /// rejected steps"). @p weight = 1, or terms that would not fit: @p next itself.
+  ContactCandidate
+  blended_row(const ContactCandidate &previous,
+              const ContactCandidate &next,
+              double                  weight);
+
   /// The impulses of the last step by contact key: the warm start of the next.
   using WarmStart = std::map<ContactKey, Eigen::Vector2d>;
 } // namespace softgrain

@@ -170,9 +170,10 @@ namespace softgrain
     ContactSolver                                contact_solver;
     double                                       length_scale;
     std::vector<Contact>                         active;
-    std::vector<Contact>                         last_candidates; ///< of the last attempt
-    std::vector<double>                          wall_force;
-    WarmStart                                    warm_start;
+    /// the rows of the last attempt (a repeat blends its end-state rows with them)
+    std::vector<ContactCandidate> last_rows;
+    std::vector<double>           wall_force;
+    WarmStart                     warm_start;
   };
 
   template <class Archive>

@@ -22,6 +22,9 @@ namespace softgrain
     double       alert_distance          = 0.05; ///< fraction of the body size
     /// fraction of the body size: the deepest node at the end of an accepted step
     double maximum_penetration = 5e-3;
+    /// a repeated step's row: this weight of the end state's linearisation, the rest
+    /// of the attempt's row (1: the end state's alone)
+    double relinearisation_weight = 0.5;
     /// fraction of the body size: a body keeps its factorised iteration matrix while
     /// its displacement, less its rigid motion, is this close to the state it was
     /// assembled at (same h), and solves with it turned by that rotation; 0: every
