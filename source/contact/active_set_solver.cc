@@ -200,14 +200,6 @@ namespace softgrain
     {
       Eigen::VectorXd   un     = N.velocity(rn);
       std::vector<char> active = N.loaded_set(rn, un), previous;
-      // from a warm start, the first set is the contacts it loads. The rule above
-      // also takes in every unloaded contact that approaches under the old impulses,
-      // and the next set drops most of them again: at N_p = 1500, P/E = 0.5, ~190 of
-      // them beside a base of 27600, more columns than a factorisation is worth, so a
-      // solve of three sets took two factorisations where one does.
-      if (rn.size() > 0 && rn.maxCoeff() > 0)
-        for (unsigned int i = 0; i < N.nc; ++i)
-          active[i] = rn(i) > 0;
       PrimalDualOutcome outcome;
       outcome.best       = rn.cwiseMax(0.0);
       outcome.best_error = N.error_of(outcome.best);

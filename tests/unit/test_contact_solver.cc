@@ -555,50 +555,6 @@ TEST(ActiveSetFactorisation, SingularBlockIsSolvedWithTheWallsTermsWrittenOut)
   EXPECT_EQ(x(3), 0.0);
 }
 
-namespace
-{
-  /// A frictionless problem of @p nc contacts with a sparse SPD W: normal rows banded
-  /// (diagonally dominant, entries of both signs, so no M-matrix), tangent rows the
-  /// identity, and two walls' rank-one terms; q is left to with_known_solution().
-  FrictionContactProblem
-  banded_frictionless_problem(const unsigned int nc, std::mt19937 &generator)
-  {
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::vector<Eigen::Triplet<double>>    entries;
-    for (unsigned int i = 0; i < nc; ++i)
-      {
-        entries.emplace_back(2 * i, 2 * i, 4.0);
-        entries.emplace_back(2 * i + 1, 2 * i + 1, 1.0);
-        for (unsigned int j = i + 1; j < std::min(nc, i + 4); ++j)
-          {
-            const double value = uniform(generator) - 0.5;
-            entries.emplace_back(2 * i, 2 * j, value);
-            entries.emplace_back(2 * j, 2 * i, value);
-          }
-      }
-    FrictionContactProblem problem;
-    problem.n_contacts = nc;
-    problem.W.resize(2 * nc, 2 * nc);
-    problem.W.setFromTriplets(entries.begin(), entries.end());
-    problem.rank_one = {{20.0, {0, 7, 11, 12, 13, 40, 41}}, {0.5, {2, 3, 30, 31, 99}}};
-    problem.mu       = Eigen::VectorXd::Zero(nc);
-    return problem;
-  }
-
-  /// @p problem with q from a known solution: r > 0 on the closed contacts, u > 0 on
-  /// the open ones
-  FrictionContactProblem
-  with_known_solution(const FrictionContactProblem &problem,
-                      const Eigen::VectorXd        &r,
-                      const Eigen::VectorXd        &u)
-  {
-    FrictionContactProblem p = problem;
-    p.q                      = Eigen::VectorXd::Zero(2 * problem.n_contacts);
-    p.q                      = u - p.velocity(r);
-    return p;
-  }
-} // namespace
-
 // Sets that differ from the first by a few contacts are solved by updates of one
 // factorisation (a capacitance system on the changes, the walls' terms included), on a
 // problem of each factorisation's size (simplicial LDL^T below 1500 contacts, CHOLMOD's
@@ -611,9 +567,32 @@ TEST(ActiveSet, ChangedSetsAreSolvedByUpdatesOfOneFactorisation)
     {
       std::mt19937                           generator(nc);
       std::uniform_real_distribution<double> uniform(0.0, 1.0);
-      const FrictionContactProblem problem = banded_frictionless_problem(nc, generator);
+      // a sparse SPD W: normal rows banded (diagonally dominant, entries of both
+      // signs, so no M-matrix), tangent rows the identity
+      std::vector<Eigen::Triplet<double>> entries;
+      for (unsigned int i = 0; i < nc; ++i)
+        {
+          entries.emplace_back(2 * i, 2 * i, 4.0);
+          entries.emplace_back(2 * i + 1, 2 * i + 1, 1.0);
+          for (unsigned int j = i + 1; j < std::min(nc, i + 4); ++j)
+            {
+              const double value = uniform(generator) - 0.5;
+              entries.emplace_back(2 * i, 2 * j, value);
+              entries.emplace_back(2 * j, 2 * i, value);
+            }
+        }
+      FrictionContactProblem problem;
+      problem.n_contacts = nc;
+      problem.W.resize(2 * nc, 2 * nc);
+      problem.W.setFromTriplets(entries.begin(), entries.end());
+      problem.rank_one = {{20.0, {0, 7, 11, 12, 13, 40, 41}}, {0.5, {2, 3, 30, 31, 99}}};
+      problem.mu       = Eigen::VectorXd::Zero(nc);
+      // q from a known solution: r > 0 on the closed contacts, u > 0 on the open ones
       const auto with_solution = [&](const Eigen::VectorXd &r, const Eigen::VectorXd &u) {
-        return with_known_solution(problem, r, u);
+        FrictionContactProblem p = problem;
+        p.q                      = Eigen::VectorXd::Zero(2 * nc);
+        p.q                      = u - p.velocity(r);
+        return p;
       };
       Eigen::VectorXd r_first = Eigen::VectorXd::Zero(2 * nc), u_first = r_first;
       for (unsigned int i = 0; i < nc; ++i)
@@ -647,74 +626,6 @@ TEST(ActiveSet, ChangedSetsAreSolvedByUpdatesOfOneFactorisation)
       // more than one set, one factorisation: the others were updates
       EXPECT_GE(warm.iterations, 2u) << nc;
       EXPECT_EQ(warm.factorisations, 1u) << nc;
-    }
-}
-
-// A warm start from the last step's impulses when the loads have grown (the next level's
-// pressure): every contact the old impulses load is loaded in the answer, 12 change,
-// and many open contacts approach under the old impulses without closing in the answer.
-// The first set is the contacts the warm start loads, not those the primal-dual rule
-// picks (which takes the approaching ones in, to drop them in the next set: more
-// changes than an update takes, so a second factorisation): one factorisation, the
-// exact answer.
-TEST(ActiveSet, WarmStartsFirstSetIsTheLoadedContacts)
-{
-  for (const unsigned int nc : {300u, 1600u})
-    {
-      std::mt19937                           generator(nc + 1);
-      std::uniform_real_distribution<double> uniform(0.0, 1.0);
-      const FrictionContactProblem problem = banded_frictionless_problem(nc, generator);
-      const auto with_solution = [&](const Eigen::VectorXd &r, const Eigen::VectorXd &u) {
-        return with_known_solution(problem, r, u);
-      };
-      // the warm start: 70 % of the contacts loaded; the answer loads them 1.5 times
-      // as much, and its open contacts are nearly closed (u_n ~ 1e-3)
-      Eigen::VectorXd r_warm = Eigen::VectorXd::Zero(2 * nc);
-      Eigen::VectorXd r_next = r_warm, u_next = r_warm;
-      for (unsigned int i = 0; i < nc; ++i)
-        if (uniform(generator) < 0.7)
-          {
-            r_warm(2 * i) = 0.1 + uniform(generator);
-            r_next(2 * i) = 1.5 * r_warm(2 * i);
-          }
-        else
-          u_next(2 * i) = 1e-3 * (1 + uniform(generator));
-      // 6 loaded contacts open and 6 open ones close in the answer
-      unsigned int opened = 0, closed = 0;
-      for (unsigned int i = 0; i < nc && (opened < 6 || closed < 6); i += 5)
-        if (r_next(2 * i) > 0 && opened < 6)
-          {
-            u_next(2 * i) = r_next(2 * i);
-            r_next(2 * i) = 0;
-            ++opened;
-          }
-        else if (u_next(2 * i) > 0 && closed < 6)
-          {
-            r_next(2 * i) = 0.5;
-            u_next(2 * i) = 0;
-            ++closed;
-          }
-      ASSERT_EQ(opened + closed, 12u);
-      const auto next = with_solution(r_next, u_next);
-      // the premise: the warm start's velocities approach on many open contacts, more
-      // than three times the changes an update of the first set's factorisation takes
-      const Eigen::VectorXd u_warm      = next.velocity(r_warm);
-      unsigned int          approaching = 0, loaded = 0;
-      for (unsigned int i = 0; i < nc; ++i)
-        {
-          approaching += r_warm(2 * i) == 0 && u_warm(2 * i) < 0;
-          loaded += r_warm(2 * i) > 0;
-        }
-      EXPECT_GT(approaching, 3 * std::max(16u, loaded / 32)) << nc;
-
-      Eigen::VectorXd r    = r_warm, u;
-      const auto      warm = ActiveSetSolver::solve(next, r, u, 1e-13);
-      ASSERT_TRUE(warm.converged) << nc;
-      EXPECT_LT((r - r_next).norm(), 1e-12 * r_next.norm()) << nc;
-      EXPECT_LT(natural_map_error(next, r, next.velocity(r)), 1e-13);
-      EXPECT_GE(warm.iterations, 2u) << nc;
-      EXPECT_EQ(warm.factorisations, 1u) << nc;
-      EXPECT_EQ(warm.primal_iterations, 0u) << nc;
     }
 }
 
