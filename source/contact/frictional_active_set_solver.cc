@@ -91,7 +91,10 @@ namespace softgrain
         z(k) = std::sin(1.2345 * k + 0.5);
       for (unsigned int step = 0; step < 2; ++step)
         {
-          z = lu.solve(z);
+          // through a new vector: UMFPACK reads B (its refinement's residual) after it
+          // has written X, so an in-place solve is not A^-1 z
+          const Eigen::VectorXd y = lu.solve(z);
+          z                       = y;
           if (!z.allFinite() || z.norm() == 0)
             return;
           z /= z.norm();
