@@ -22,10 +22,36 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# The contact solvers and the fc2d command need neither deal.II nor MPI: their own
+# library, which the `softgrain` front end links alone (source/main.cc), compiled with
+# deal.II's flags for the build type so that their code is that of the rest
+set(SOFTGRAIN_FC2D_SOURCES
+  ${CMAKE_SOURCE_DIR}/source/app/fc2d_command.cc
+  ${CMAKE_SOURCE_DIR}/source/base/blas_threads.cc
+  ${CMAKE_SOURCE_DIR}/source/base/shortened_text.cc
+  ${CMAKE_SOURCE_DIR}/source/contact/friction_contact_problem.cc
+  ${CMAKE_SOURCE_DIR}/source/contact/frictional_active_set_solver.cc
+  ${CMAKE_SOURCE_DIR}/source/contact/local_coulomb_solver.cc
+  ${CMAKE_SOURCE_DIR}/source/contact/nlgs_solver.cc)
+add_library(softgrain_fc2d STATIC ${SOFTGRAIN_FC2D_SOURCES})
+target_include_directories(softgrain_fc2d PUBLIC ${CMAKE_SOURCE_DIR}/include)
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(SOFTGRAIN_DEAL_II_FLAGS "${DEAL_II_CXX_FLAGS} ${DEAL_II_CXX_FLAGS_DEBUG}")
+  set(SOFTGRAIN_DEAL_II_DEFINITIONS ${DEAL_II_USER_DEFINITIONS} ${DEAL_II_USER_DEFINITIONS_DEBUG})
+else()
+  set(SOFTGRAIN_DEAL_II_FLAGS "${DEAL_II_CXX_FLAGS} ${DEAL_II_CXX_FLAGS_RELEASE}")
+  set(SOFTGRAIN_DEAL_II_DEFINITIONS ${DEAL_II_USER_DEFINITIONS} ${DEAL_II_USER_DEFINITIONS_RELEASE})
+endif()
+separate_arguments(SOFTGRAIN_DEAL_II_FLAGS)
+target_compile_options(softgrain_fc2d PRIVATE ${SOFTGRAIN_DEAL_II_FLAGS})
+target_compile_definitions(softgrain_fc2d PRIVATE ${SOFTGRAIN_DEAL_II_DEFINITIONS})
+target_link_libraries(softgrain_fc2d PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS})
+
 file(GLOB_RECURSE SOFTGRAIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*/*.cc)
+list(REMOVE_ITEM SOFTGRAIN_SOURCES ${SOFTGRAIN_FC2D_SOURCES})
 add_library(softgrain_core STATIC ${SOFTGRAIN_SOURCES})
 target_include_directories(softgrain_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(softgrain_core Eigen3::Eigen)
+target_link_libraries(softgrain_core softgrain_fc2d Eigen3::Eigen)
 # CHOLMOD (SuiteSparse, which deal.II's UMFPACK already brings) for the contact active
 # set's supernodal factorisation; its include directory only for the file that uses it,
 # so that the other translation units keep their flags
@@ -42,7 +68,8 @@ endif()
 set_source_files_properties(${CMAKE_SOURCE_DIR}/source/contact/active_set_factorisation.cc
   ${CMAKE_SOURCE_DIR}/source/contact/frictional_active_set_solver.cc
   PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY})
+target_link_libraries(softgrain_fc2d PUBLIC ${UMFPACK_LIBRARY})
+target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY})
 deal_ii_setup_target(softgrain_core)
 # deal.II's, Trilinos' and Eigen's headers are most of every translation unit's compile
 # time: parsed once into a precompiled header, which the tests and benches reuse
@@ -56,9 +83,17 @@ if(SOFTGRAIN_PRECOMPILED_HEADERS)
     <deal.II/lac/vector.h> <Eigen/Dense> <Eigen/Sparse>)
 endif()
 
+# softgrain-full runs every command; `softgrain` is the front end users call, which
+# solves fc2d problems without loading deal.II and hands the rest to softgrain-full
+# beside it (execv), so a trivial run does not pay deal.II's 0.3 s of loading
+add_executable(softgrain-full source/main_full.cc)
+target_link_libraries(softgrain-full softgrain_core)
+deal_ii_setup_target(softgrain-full)
 add_executable(softgrain source/main.cc)
-target_link_libraries(softgrain softgrain_core)
-deal_ii_setup_target(softgrain)
+target_link_libraries(softgrain softgrain_fc2d)
+target_compile_options(softgrain PRIVATE ${SOFTGRAIN_DEAL_II_FLAGS})
+target_compile_definitions(softgrain PRIVATE ${SOFTGRAIN_DEAL_II_DEFINITIONS})
+add_dependencies(softgrain softgrain-full)
 
 # Siconos' fc2d test problems: the contact solver's tests against a peer and
 # bench_contact read them from here, and skip (saying so) where the folder is absent

@@ -1,8 +1,7 @@
 #include <softgrain/contact/local_coulomb_solver.h>
 #include <softgrain/contact/nlgs_solver.h>
 
-#include <deal.II/base/timer.h>
-
+#include <chrono>
 #include <vector>
 
 namespace softgrain
@@ -17,9 +16,9 @@ namespace softgrain
                     Eigen::VectorXd              &r,
                     Eigen::VectorXd              &u) const
   {
-    dealii::Timer      timer;
-    const unsigned int nc = problem.n_contacts;
-    const auto        &W  = problem.W;
+    const auto         start = std::chrono::steady_clock::now();
+    const unsigned int nc    = problem.n_contacts;
+    const auto        &W     = problem.W;
     if (r.size() != 2 * nc)
       r = Eigen::VectorXd::Zero(2 * nc);
 
@@ -78,7 +77,9 @@ namespace softgrain
     if (result.error <= settings.tolerance)
       {
         result.converged = true;
-        result.seconds   = timer.wall_time();
+        result.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                .count();
         return result;
       }
 
@@ -154,9 +155,10 @@ namespace softgrain
               }
           }
       }
-    u              = problem.velocity(r);
-    result.error   = natural_map_error(problem, r, u);
-    result.seconds = timer.wall_time();
+    u            = problem.velocity(r);
+    result.error = natural_map_error(problem, r, u);
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   }
 } // namespace softgrain

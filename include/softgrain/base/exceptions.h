@@ -1,5 +1,6 @@
 #pragma once
 
+#include <ostream>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,22 @@ namespace softgrain
     /// --resume goes on from it); empty: none
     std::string resume_folder;
   };
+
+  /// The exit status of a command that ended with @p exc (2: bad input, 1: a failure),
+  /// after its message: @p text, what the exception says.
+  inline int
+  exit_status_after(const std::exception &exc, const std::string &text, std::ostream &err)
+  {
+    if (dynamic_cast<const InputError *>(&exc) != nullptr)
+      {
+        err << "softgrain: input error: " << text << std::endl;
+        return 2;
+      }
+    err << "softgrain: "
+        << (dynamic_cast<const SolverFailure *>(&exc) != nullptr ? "failed: " : "error: ")
+        << text << std::endl;
+    return 1;
+  }
 
   /// The human-readable part of an exception: for deal.II exceptions only the
   /// additional information (what ParameterHandler says about the entry), without the

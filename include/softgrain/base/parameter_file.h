@@ -1,5 +1,7 @@
 #pragma once
 
+#include <softgrain/base/shortened_text.h>
+
 #include <map>
 #include <string>
 #include <vector>
@@ -67,9 +69,4 @@ namespace softgrain
     std::map<std::string, std::string>            set_at; ///< full path -> file:line
     bool                                          scene_set = false;
   };
-
-  /// @p text, or its first characters and its length when it is longer than
-  /// @p max_length: a value echoed in a message stays short.
-  std::string
-  shortened(const std::string &text, std::size_t max_length = 60);
 } // namespace softgrain
