@@ -3,10 +3,10 @@
 #include <softgrain/app/fc2d_command.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/shortened_text.h>
+#include <softgrain/base/wall_clock.h>
 #include <softgrain/contact/frictional_active_set_solver.h>
 #include <softgrain/contact/nlgs_solver.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -95,12 +95,10 @@ namespace softgrain
       if (active_set)
         {
           // (the NLGS's Result: iterations are the linear systems solved)
-          const auto start = std::chrono::steady_clock::now();
-          const auto sets  = FrictionalActiveSetSolver::solve(
+          const WallClock clock;
+          const auto      sets = FrictionalActiveSetSolver::solve(
               problem, r, u, parameters.tolerance, parameters.max_iterations);
-          result.seconds =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                  .count();
+          result.seconds    = clock.seconds();
           result.iterations = sets.iterations;
           result.error      = sets.error;
           result.converged  = sets.converged;

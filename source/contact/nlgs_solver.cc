@@ -1,7 +1,7 @@
+#include <softgrain/base/wall_clock.h>
 #include <softgrain/contact/local_coulomb_solver.h>
 #include <softgrain/contact/nlgs_solver.h>
 
-#include <chrono>
 #include <vector>
 
 namespace softgrain
@@ -16,9 +16,9 @@ namespace softgrain
                     Eigen::VectorXd              &r,
                     Eigen::VectorXd              &u) const
   {
-    const auto         start = std::chrono::steady_clock::now();
-    const unsigned int nc    = problem.n_contacts;
-    const auto        &W     = problem.W;
+    const WallClock    clock;
+    const unsigned int nc = problem.n_contacts;
+    const auto        &W  = problem.W;
     if (r.size() != 2 * nc)
       r = Eigen::VectorXd::Zero(2 * nc);
 
@@ -77,9 +77,7 @@ namespace softgrain
     if (result.error <= settings.tolerance)
       {
         result.converged = true;
-        result.seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                .count();
+        result.seconds   = clock.seconds();
         return result;
       }
 
@@ -155,10 +153,9 @@ namespace softgrain
               }
           }
       }
-    u            = problem.velocity(r);
-    result.error = natural_map_error(problem, r, u);
-    result.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    u              = problem.velocity(r);
+    result.error   = natural_map_error(problem, r, u);
+    result.seconds = clock.seconds();
     return result;
   }
 } // namespace softgrain
