@@ -28,6 +28,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(SOFTGRAIN_FC2D_SOURCES
   ${CMAKE_SOURCE_DIR}/source/app/fc2d_command.cc
   ${CMAKE_SOURCE_DIR}/source/base/blas_threads.cc
+  ${CMAKE_SOURCE_DIR}/source/base/command_options.cc
   ${CMAKE_SOURCE_DIR}/source/base/shortened_text.cc
   ${CMAKE_SOURCE_DIR}/source/contact/friction_contact_problem.cc
   ${CMAKE_SOURCE_DIR}/source/contact/frictional_active_set_solver.cc

@@ -45,6 +45,9 @@ add_test(NAME cli.signals
 add_test(NAME cli.resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resume.sh $<TARGET_FILE:softgrain>
                  ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.contact_problems
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_contact_problems.sh $<TARGET_FILE:softgrain>
+                 ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.front_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_front_end.sh $<TARGET_FILE:softgrain>)
 # doc/parameters.md is what --print-parameters says (scripts/make_parameter_reference.py)
@@ -52,7 +55,8 @@ add_test(NAME docs.parameter_reference_current
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
                  --check $<TARGET_FILE:softgrain>)
 set_tests_properties(cli.bad_input cli.print_parameters_and_include cli.signals cli.resume
-                     cli.front_end docs.parameter_reference_current PROPERTIES LABELS "cli")
+                     cli.contact_problems cli.front_end docs.parameter_reference_current
+                     PROPERTIES LABELS "cli")
 set_tests_properties(cli.signals cli.resume PROPERTIES TIMEOUT 600)
 
 # the NLGS on Siconos' fc2d problems against Siconos' enumeration / Lemke solves

@@ -1,6 +1,8 @@
 // The command line of softgrain: what main() runs, callable in-process by the tests.
 #include <softgrain/app/command_line.h>
+#include <softgrain/app/contact_problem_command.h>
 #include <softgrain/app/fc2d_command.h>
+#include <softgrain/base/command_options.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/interruption.h>
 #include <softgrain/base/parameter_file.h>
@@ -15,6 +17,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace softgrain
 {
@@ -60,7 +63,56 @@ namespace softgrain
              "[--max-iterations N] [--relaxation W] [--method nlgs|active-set] "
              "[--output FILE.csv]\n"
              "                 solve a Siconos fc2d problem with the NLGS (default) or "
-             "the frictional active set method (semismooth Newton)\n";
+             "the frictional active set method (semismooth Newton)\n"
+             "       a run or --resume with --write-contact-problems N [--from-level L]"
+             "\n"
+             "                 also write every N-th contact solve from level L on "
+             "into the output folder's contact_problems/\n"
+             "       softgrain --solve-contact-problems FILE... [--active-set "
+             "plain|proximal] [--tolerance T]\n"
+             "                 solve those problems again and compare with the run "
+             "(CSV)\n";
+    }
+
+    /// Whether a command whose first argument is @p first runs, checks or resumes a
+    /// scene (and so takes --write-contact-problems).
+    bool
+    is_a_run(const char *first)
+    {
+      return first[0] != '-' || std::strcmp(first, "--check") == 0 ||
+             std::strcmp(first, "--resume") == 0 ||
+             std::strcmp(first, "--write-contact-problems") == 0 ||
+             std::strcmp(first, "--from-level") == 0;
+    }
+
+    /// The arguments without --write-contact-problems N and --from-level L, which go
+    /// into @p recording (InputError if they are malformed).
+    std::vector<const char *>
+    without_recording_options(const int                         argc,
+                              const char *const                *argv,
+                              ContactProblemRecorder::Settings &recording)
+    {
+      std::vector<const char *> rest{argv[0]};
+      bool                      from_level = false;
+      for (int a = 1; a < argc; ++a)
+        {
+          const bool every = std::strcmp(argv[a], "--write-contact-problems") == 0;
+          if (!every && std::strcmp(argv[a], "--from-level") != 0)
+            {
+              rest.push_back(argv[a]);
+              continue;
+            }
+          if (a + 1 >= argc)
+            throw InputError(std::string("option ") + argv[a] + " needs a value");
+          const unsigned int value = static_cast<unsigned int>(
+              number_option(argv[a], argv[a + 1], 1, 1e9, true));
+          (every ? recording.every : recording.from_level) = value;
+          from_level                                       = from_level || !every;
+          ++a;
+        }
+      if (from_level && recording.every == 0)
+        throw InputError("--from-level is for --write-contact-problems N");
+      return rest;
     }
 
   } // namespace
@@ -68,21 +120,30 @@ namespace softgrain
   bool
   command_builds_scene(const int argc, const char *const *argv)
   {
-    if (argc < 2)
-      return false;
-    const char *first = argv[1];
-    return first[0] != '-' || std::strcmp(first, "--check") == 0 ||
-           std::strcmp(first, "--resume") == 0;
+    return argc >= 2 && is_a_run(argv[1]);
   }
 
   int
-  command_line(const int          argc,
-               const char *const *argv,
+  command_line(const int          argc_given,
+               const char *const *argv_given,
                std::ostream      &out,
                std::ostream      &err)
   {
+    const char *const *argv = argv_given;
+    int                argc = argc_given;
     try
       {
+        if (argc >= 2 && std::strcmp(argv[1], "--solve-contact-problems") == 0)
+          return contact_problem_command(argc, argv, out, err);
+        // the runs' own options; the other commands take none of them
+        ContactProblemRecorder::Settings recording;
+        std::vector<const char *>        rest;
+        if (command_builds_scene(argc, argv))
+          {
+            rest = without_recording_options(argc, argv, recording);
+            argc = static_cast<int>(rest.size());
+            argv = rest.data();
+          }
         if (argc == 2 && std::strcmp(argv[1], "--print-parameters") == 0)
           {
             dealii::ParameterHandler prm;
@@ -123,6 +184,8 @@ namespace softgrain
               {
                 throw InputError(files.located(error.what()));
               }
+            if (recording.every > 0)
+              scene->record_contact_problems(recording);
             interruption::install();
             scene->resume();
             return 0;
@@ -136,6 +199,8 @@ namespace softgrain
         const std::string        file = argv[check ? 2 : 1];
         dealii::ParameterHandler prm;
         auto                     scene = scenes::create_from_file(prm, file);
+        if (recording.every > 0)
+          scene->record_contact_problems(recording);
         if (check)
           {
             out << file << ": valid (Scene = " << prm.get("Scene") << ")" << std::endl;
@@ -148,7 +213,7 @@ namespace softgrain
       {
         if (!stop.resume_folder.empty())
           err << "softgrain: stopped by " << stop.what()
-              << "; checkpoint written, go on with: " << argv[0] << " --resume "
+              << "; checkpoint written, go on with: " << argv_given[0] << " --resume "
               << stop.resume_folder << std::endl;
         else
           err << "softgrain: stopped by " << stop.what()

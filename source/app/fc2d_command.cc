@@ -1,6 +1,7 @@
 // softgrain --solve-fc2d: a Siconos fc2d problem through the contact solvers, with
 // no deal.II, MPI or scene (the front end of the executable runs it by itself).
 #include <softgrain/app/fc2d_command.h>
+#include <softgrain/base/command_options.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/shortened_text.h>
 #include <softgrain/base/wall_clock.h>
@@ -20,31 +21,6 @@ namespace softgrain
 {
   namespace
   {
-    /// the value of option @p name: a number in [low, high], an integer if asked
-    double
-    number_option(const std::string &name,
-                  const char        *text,
-                  const double       low,
-                  const double       high,
-                  const bool         integer = false)
-    {
-      try
-        {
-          std::size_t  used  = 0;
-          const double value = std::stod(text, &used);
-          if (used == std::strlen(text) && value >= low && value <= high &&
-              (!integer || value == std::floor(value)))
-            return value;
-        }
-      catch (const std::exception &)
-        {
-        }
-      std::ostringstream s;
-      s << "option " << name << ": '" << shortened(text) << "' is not "
-        << (integer ? "an integer" : "a number") << " in [" << low << ", " << high << "]";
-      throw InputError(s.str());
-    }
-
     /// softgrain --solve-fc2d FILE [options]: one line of results, optionally r and u.
     int
     solve_fc2d(const int          argc,

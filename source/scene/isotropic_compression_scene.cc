@@ -159,6 +159,7 @@ namespace softgrain
                                     body_contact,
                                     d,
                                     common.contact_discretisation);
+    integrator.record_contact_problems(write_files ? recorder.get() : nullptr);
     if (log)
       {
         std::size_t n_dofs = 0;
@@ -241,6 +242,8 @@ namespace softgrain
     for (std::size_t l = first_level; l < P.size(); ++l)
       {
         current_level = l;
+        if (recorder)
+          recorder->set_level(l + 1);
         dealii::Timer level_timer;
         LevelResult   row;
         row.applied_P_over_E = P[l];
@@ -427,12 +430,29 @@ namespace softgrain
   }
 
   void
+  IsotropicCompressionScene::record_contact_problems(
+      const ContactProblemRecorder::Settings &settings)
+  {
+    const std::size_t n_levels = common.programme.levels.size();
+    if (settings.from_level > n_levels)
+      throw InputError("--from-level " + std::to_string(settings.from_level) +
+                       ": the pressure programme has " + std::to_string(n_levels) +
+                       " levels");
+    recording = settings;
+  }
+
+  void
   IsotropicCompressionScene::run_levels()
   {
+    if (recording.every > 0)
+      recorder = std::make_unique<ContactProblemRecorder>(output, recording);
     try
       {
         const auto levels = compress(true);
         write_summary(levels, run_seconds, true);
+        if (recorder && log)
+          *log << recorder->written() << " contact problems written to " << output.path()
+               << "/" << ContactProblemRecorder::folder_name << std::endl;
       }
     catch (Interrupted &stop)
       {

@@ -36,6 +36,12 @@ namespace softgrain
                      "run its prm file again");
   }
 
+  void
+  Scene::record_contact_problems(const ContactProblemRecorder::Settings &)
+  {
+    throw InputError("--write-contact-problems: this scene solves no contact problems");
+  }
+
   namespace scenes
   {
     void

@@ -299,9 +299,10 @@ namespace softgrain
                                     common.contact_solver,
                                     d,
                                     common.contact_discretisation);
-    const double         E      = law.youngs_modulus();
-    const unsigned int   n_wall = 3; // rattler: fewer loaded contacts (frictionless)
-    const auto           granular_now = [&]() {
+    integrator.record_contact_problems(recorder.get());
+    const double       E            = law.youngs_modulus();
+    const unsigned int n_wall       = 3; // rattler: fewer loaded contacts (frictionless)
+    const auto         granular_now = [&]() {
       GranularState state = granular_state(contact_forces(integrator),
                                            {body.current_centroid(body.displacement())},
                                            {0.5 * d},
@@ -378,6 +379,8 @@ namespace softgrain
     for (std::size_t l = first_level; l < programme.size(); ++l)
       {
         current_level = l;
+        if (recorder)
+          recorder->set_level(l + 1);
         dealii::Timer level_timer;
         LevelResult   row;
         row.applied_P_over_E = programme[l];
@@ -569,10 +572,26 @@ namespace softgrain
   }
 
   void
+  SingleParticleScene::record_contact_problems(
+      const ContactProblemRecorder::Settings &settings)
+  {
+    const bool        pressure = common.walls.mode == RigidWall::Mode::pressure;
+    const std::size_t n_levels = pressure ? common.programme.levels.size() : 1;
+    if (settings.from_level > n_levels)
+      throw InputError(
+          "--from-level " + std::to_string(settings.from_level) + ": the " +
+          (pressure ? "pressure programme" : "displacement-controlled case") + " has " +
+          std::to_string(n_levels) + " level" + (n_levels == 1 ? "" : "s"));
+    recording = settings;
+  }
+
+  void
   SingleParticleScene::run()
   {
     output.create();
     output.write_atomically("parameters.prm", common.parameters_text);
+    if (recording.every > 0)
+      recorder = std::make_unique<ContactProblemRecorder>(output, recording);
     run_cases(0, {}, "");
   }
 
@@ -580,6 +599,8 @@ namespace softgrain
   SingleParticleScene::resume()
   {
     output.reopen();
+    if (recording.every > 0)
+      recorder = std::make_unique<ContactProblemRecorder>(output, recording);
     const auto loaded = CheckpointFile::read_newest(output.path());
     if (log)
       {

@@ -1,4 +1,5 @@
 #include <softgrain/base/wall_clock.h>
+#include <softgrain/io/contact_problem_recorder.h>
 #include <softgrain/solver/contact_condensation.h>
 #include <softgrain/solver/moreau_jean_integrator.h>
 
@@ -314,14 +315,22 @@ namespace softgrain
                                   &body->velocity_iterate(),
                                   &body->free_correction(),
                                   &body->columns()});
-            const auto result =
-                contact_solver.solve(condensation.problem(iterates, step_scale), r);
+            const FrictionContactProblem problem =
+                condensation.problem(iterates, step_scale);
+            const bool      record = recorder != nullptr && recorder->next_solve();
+            Eigen::VectorXd warm;
+            if (record)
+              warm = r;
+            const auto result = contact_solver.solve(problem, r);
             report.work.nlgs_sweeps += result.nlgs_sweeps;
             report.work.active_set_iterations += result.active_set_iterations;
             report.work.primal_iterations += result.primal_iterations;
             report.work.active_set_factorisations += result.active_set_factorisations;
             report.work.contact_seconds += contact_timer.seconds();
             ++report.work.contact_solves;
+            if (record) // after the clock: the file is not the solve's time
+              recorder->write(
+                  {problem, warm, r, contact_solver.parameters(), result, 0, 0});
             report.nlgs_error = result.error;
             if (!result.converged)
               {

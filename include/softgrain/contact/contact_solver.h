@@ -72,6 +72,12 @@ namespace softgrain
     Result
     solve(const FrictionContactProblem &problem, Eigen::VectorXd &r) const;
 
+    const Parameters &
+    parameters() const
+    {
+      return settings;
+    }
+
   private:
     /// the semismooth Newton method (FrictionalActiveSetSolver) from @p r; true if it
     /// met the tolerance (r then its answer; otherwise r unchanged)

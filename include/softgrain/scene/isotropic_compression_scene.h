@@ -12,6 +12,7 @@
 #include <softgrain/scene/scene.h>
 
 #include <iosfwd>
+#include <memory>
 #include <vector>
 
 namespace softgrain
@@ -64,6 +65,9 @@ namespace softgrain
     void
     resume() override;
 
+    void
+    record_contact_problems(const ContactProblemRecorder::Settings &settings) override;
+
     /// The compression. With @p write_files (run() does it) statistics.csv and
     /// summary.json (with "complete": false) are rewritten after every level, and
     /// VTU/PVD and the snapshots are written; without, nothing is written (tests).
@@ -112,6 +116,9 @@ namespace softgrain
                      const LevelRunner              &runner) const;
 
     OutputDirectory output;
+    /// --write-contact-problems: what to write, and the writer of run() or resume()
+    ContactProblemRecorder::Settings        recording;
+    std::unique_ptr<ContactProblemRecorder> recorder;
     /// resume(): the checkpoint's payload, loaded by compress()
     std::string checkpoint_payload;
     /// the run's wall time, the part before a resume included [s]

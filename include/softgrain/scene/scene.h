@@ -1,6 +1,7 @@
 #pragma once
 
 #include <softgrain/base/parameter_file.h>
+#include <softgrain/io/contact_problem_recorder.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -23,6 +24,11 @@ namespace softgrain
     /// none say so (InputError).
     virtual void
     resume();
+    /// Before run() or resume(): write the contact problems that @p settings choose
+    /// (softgrain --write-contact-problems). The scenes without contact solves, or with
+    /// fewer levels than settings.from_level, say so (InputError).
+    virtual void
+    record_contact_problems(const ContactProblemRecorder::Settings &settings);
   };
 
   namespace scenes

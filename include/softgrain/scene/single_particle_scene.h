@@ -118,6 +118,9 @@ namespace softgrain
     void
     resume() override;
 
+    void
+    record_contact_problems(const ContactProblemRecorder::Settings &settings) override;
+
     /// One compression at degree @p k and refinement @p level (global refinements, or
     /// with 'Study refines = contact edges' the layers of refinement at the contact
     /// edges); VTU per level into @p files if given.
@@ -167,6 +170,9 @@ namespace softgrain
                   bool                       final) const;
 
     OutputDirectory output;
+    /// --write-contact-problems: what to write, and the writer of run() or resume()
+    ContactProblemRecorder::Settings        recording;
+    std::unique_ptr<ContactProblemRecorder> recorder;
     /// resume(): the checkpoint's payload
     std::string            checkpoint_payload;
     ContactSceneParameters common;

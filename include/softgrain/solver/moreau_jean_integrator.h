@@ -16,6 +16,8 @@
 
 namespace softgrain
 {
+  class ContactProblemRecorder;
+
   /// Non-smooth contact dynamics of deformable bodies among rigid walls (Moreau-Jean).
   /// Per time step h and body, the theta-scheme
   ///   M (v+ - v) = h [theta f(u+) + (1 - theta) f(u)] - h C v+ + H r,
@@ -127,6 +129,14 @@ namespace softgrain
       return settings;
     }
 
+    /// Hands every contact solve from now on to @p recorder (which writes the ones it
+    /// chooses; nullptr: none). The recorder must outlive the steps.
+    void
+    record_contact_problems(ContactProblemRecorder *recorder_)
+    {
+      recorder = recorder_;
+    }
+
     /// The state between two steps (checkpoints): every body's, the walls', the last
     /// step's contacts, wall forces and warm starts. Loading rebuilds the bodies' kept
     /// factorisations.
@@ -174,6 +184,7 @@ namespace softgrain
     std::vector<ContactCandidate> last_rows;
     std::vector<double>           wall_force;
     WarmStart                     warm_start;
+    ContactProblemRecorder       *recorder = nullptr;
   };
 
   template <class Archive>
