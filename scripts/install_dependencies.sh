@@ -3,7 +3,7 @@
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
-packages=(cmake g++ make ccache libdeal.ii-dev libeigen3-dev libgtest-dev libbenchmark-dev
+packages=(cmake g++ make ccache libdeal.ii-dev libeigen3-dev zlib1g-dev libgtest-dev libbenchmark-dev
           python3-numpy python3-matplotlib python3-scipy python3-siconos
           libsiconos-numerics-dev)
 missing=()

@@ -4,13 +4,12 @@
 #include <softgrain/base/shortened_text.h>
 #include <softgrain/contact/contact_problem_file.h>
 
-#include <boost/crc.hpp>
+#include <zlib.h>
 
 #include <climits>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <type_traits>
 
@@ -21,12 +20,13 @@ namespace softgrain
     /// the first line; raise the version whenever the payload's layout changes
     constexpr const char *format_line = "softgrain contact problem, format 1\n";
 
+    /// CRC-32 (the checkpoints' boost::crc_32_type gives the same; zlib's is ~10x
+    /// faster, and a level-30 problem of N_p = 1500 has 110 MB)
     std::uint32_t
-    crc32(const char *data, const std::size_t size)
+    crc32_of(const char *data, const std::size_t size)
     {
-      boost::crc_32_type crc;
-      crc.process_bytes(data, size);
-      return crc.checksum();
+      return ::crc32_z(
+          ::crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef *>(data), size);
     }
 
     class Writer
@@ -169,7 +169,7 @@ namespace softgrain
 
     std::ostringstream header;
     header << format_line << w.bytes.size() << ' '
-           << crc32(w.bytes.data(), w.bytes.size()) << '\n';
+           << crc32_of(w.bytes.data(), w.bytes.size()) << '\n';
     return header.str() + w.bytes;
   }
 
@@ -180,33 +180,41 @@ namespace softgrain
     if (!in)
       throw InputError("contact problem file '" + shortened(path) +
                        "': cannot be opened");
-    const std::string all((std::istreambuf_iterator<char>(in)),
-                          std::istreambuf_iterator<char>());
-    const auto        fail = [&](const std::string &why) {
+    const auto fail = [&](const std::string &why) {
       throw InputError("contact problem file '" + shortened(path) + "': " + why);
     };
     const std::size_t format_size = std::strlen(format_line);
-    if (all.compare(0, format_size, format_line) != 0)
+    std::string       format(format_size, '\0');
+    in.read(format.data(), format_size);
+    if (format != format_line)
       {
-        if (all.rfind("softgrain contact problem", 0) == 0)
+        if (format.rfind("softgrain contact problem", 0) == 0)
           fail("written in another format version (this softgrain reads \"" +
                std::string(format_line, format_size - 1) + "\")");
         fail("not a softgrain contact problem (it does not start with \"" +
              std::string(format_line, format_size - 1) + "\")");
       }
-    const std::size_t line_end = all.find('\n', format_size);
-    if (line_end == std::string::npos)
+    std::string sizes_line;
+    if (!std::getline(in, sizes_line))
       fail("the header ends early");
-    std::istringstream sizes(all.substr(format_size, line_end - format_size));
+    std::istringstream sizes(sizes_line);
     unsigned long long length = 0, sum = 0;
     if (!(sizes >> length >> sum))
       fail("the header's length and checksum cannot be read");
-    if (all.size() - line_end - 1 != length)
-      fail("the payload has " + std::to_string(all.size() - line_end - 1) +
+    const std::streamoff start = in.tellg();
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (start < 0 || size < start ||
+        static_cast<unsigned long long>(size - start) != length)
+      fail("the payload has " + std::to_string(size - start) +
            " bytes where the header says " + std::to_string(length) +
            " (truncated or appended to)");
-    const std::string payload = all.substr(line_end + 1);
-    if (crc32(payload.data(), payload.size()) != sum)
+    std::string payload(length, '\0');
+    in.seekg(start);
+    in.read(payload.data(), length);
+    if (!in)
+      fail("cannot be read");
+    if (crc32_of(payload.data(), payload.size()) != sum)
       fail("the checksum does not hold (the file is damaged)");
 
     Reader                     r(payload, path);
@@ -255,21 +263,19 @@ namespace softgrain
     r.get_array(values.data(), values.size());
     if (outer[0] != 0 || outer[rows] != static_cast<std::int64_t>(nnz))
       fail("W's row starts do not span its entries");
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(nnz);
+    // row by row, each row's columns increasing (as Eigen keeps them)
     for (std::uint64_t i = 0; i < rows; ++i)
       {
         if (outer[i + 1] < outer[i])
           fail("W's row starts decrease at row " + std::to_string(i));
         for (std::int32_t k = outer[i]; k < outer[i + 1]; ++k)
-          {
-            if (inner[k] < 0 || inner[k] >= static_cast<std::int64_t>(cols))
-              fail("W has a column index out of range in row " + std::to_string(i));
-            entries.emplace_back(i, inner[k], values[k]);
-          }
+          if (inner[k] < 0 || inner[k] >= static_cast<std::int64_t>(cols) ||
+              (k > outer[i] && inner[k] <= inner[k - 1]))
+            fail("W's column indices in row " + std::to_string(i) +
+                 " are out of range or not increasing");
       }
-    p.W.resize(rows, cols);
-    p.W.setFromTriplets(entries.begin(), entries.end());
+    p.W = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
+        rows, cols, nnz, outer.data(), inner.data(), values.data());
     const std::size_t n_terms = r.count(sizeof(double) + 8, "the walls' terms");
     p.rank_one.resize(n_terms);
     for (auto &term : p.rank_one)
