@@ -241,7 +241,7 @@ main(int argc, char **argv)
                         warm.error);
         }
       const Eigen::SparseMatrix<double> S = normal_block(problem, false);
-      use_single_threaded_blas(); // as in the solver (it did it already)
+      use_single_threaded_numerics(); // as in the solver (it did it already)
       double simplicial = 1e300, supernodal = 1e300;
       for (int repeat = 0; repeat < 3; ++repeat)
         {

@@ -463,7 +463,7 @@ namespace softgrain
                          const unsigned int            max_iterations,
                          const bool                    proximal)
   {
-    use_single_threaded_blas(); // CHOLMOD's supernodes call BLAS
+    use_single_threaded_numerics(); // CHOLMOD: its supernodes call BLAS, its loops OpenMP
     Result             result;
     const unsigned int nc = problem.n_contacts;
     if (r.size() != 2 * nc)

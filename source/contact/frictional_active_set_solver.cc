@@ -255,7 +255,7 @@ namespace softgrain
                                    const double                  tolerance,
                                    const unsigned int            max_iterations)
   {
-    use_single_threaded_blas();
+    use_single_threaded_numerics();
     Result             result;
     const unsigned int nc = problem.n_contacts;
     if (r.size() != long(2 * nc))
