@@ -68,7 +68,7 @@ namespace softgrain
 
       out << "file,level,solve,contacts,loaded,sets,primal_sets,factorisations,error,"
              "seconds,run_sets,run_primal_sets,run_factorisations,run_error,"
-             "difference,velocity_difference\n";
+             "difference,velocity_difference,nlgs_sweeps,run_nlgs_sweeps\n";
       unsigned int sets = 0, primal = 0, factorisations = 0, failed = 0;
       double       seconds = 0, largest_difference = 0, largest_velocity_difference = 0;
       for (const auto &file : files)
@@ -105,7 +105,8 @@ namespace softgrain
               << ',' << std::setprecision(6) << result.error << ',' << s << ','
               << run.active_set_iterations << ',' << run.primal_iterations << ','
               << run.active_set_factorisations << ',' << run.error << ',' << difference
-              << ',' << velocity_difference << '\n';
+              << ',' << velocity_difference << ',' << result.nlgs_sweeps << ','
+              << run.nlgs_sweeps << '\n';
           sets += result.active_set_iterations;
           primal += result.primal_iterations;
           factorisations += result.active_set_factorisations;

@@ -25,7 +25,7 @@ solves_from() {
 }
 # every row of a replay's CSV reproduces the run: no difference, the same counts
 replay_matches() {
-  awk -F, 'NR == 1 { next } { n++ } $15 != 0 || $16 != 0 || $6 != $11 || $7 != $12 || $8 != $13 { bad++ }
+  awk -F, 'NR == 1 { next } { n++ } $15 != 0 || $16 != 0 || $6 != $11 || $7 != $12 || $8 != $13 || $17 != $18 { bad++ }
     END { exit !(n > 0 && bad == 0) }' "$1"
 }
 

@@ -11,7 +11,8 @@ namespace softgrain
   /// replay's sets, primal sets, factorisations, error and seconds beside the run's,
   /// the largest difference of the impulses from the run's answer over the largest
   /// impulse, and of the velocities over the largest |q_i| (redundant rows leave the
-  /// impulses free, not the velocities); the totals go to @p err. Returns 0 when every solve converged,
+  /// impulses free, not the velocities), and the NLGS sweeps of both (frictional
+  /// problems beyond the Newton method's size); the totals go to @p err. Returns 0 when every solve converged,
   /// 1 when one did not, 2 on bad input: an unknown option or a missing file (nothing
   /// is solved then), or a damaged file (after the rows of the files before it).
   int
