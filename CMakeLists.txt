@@ -70,7 +70,7 @@ set_source_files_properties(${CMAKE_SOURCE_DIR}/source/contact/active_set_factor
   ${CMAKE_SOURCE_DIR}/source/contact/frictional_active_set_solver.cc
   PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(softgrain_fc2d PUBLIC ${UMFPACK_LIBRARY})
-# zlib's CRC-32 for the contact problem files (contact_problem_file.cc)
+# zlib's CRC-32 for the checkpoints and the contact problem files (base/checksum.cc)
 find_package(ZLIB REQUIRED)
 target_link_libraries(softgrain_core ${CHOLMOD_LIBRARY} ZLIB::ZLIB)
 deal_ii_setup_target(softgrain_core)

@@ -1,10 +1,9 @@
 // A run's contact problem on disk: written by the integrator when asked
 // (--write-contact-problems), read back by --solve-contact-problems.
+#include <softgrain/base/checksum.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/shortened_text.h>
 #include <softgrain/contact/contact_problem_file.h>
-
-#include <zlib.h>
 
 #include <climits>
 #include <cstdint>
@@ -19,15 +18,6 @@ namespace softgrain
   {
     /// the first line; raise the version whenever the payload's layout changes
     constexpr const char *format_line = "softgrain contact problem, format 1\n";
-
-    /// CRC-32 (the checkpoints' boost::crc_32_type gives the same; zlib's is ~10x
-    /// faster, and a level-30 problem of N_p = 1500 has 110 MB)
-    std::uint32_t
-    crc32_of(const char *data, const std::size_t size)
-    {
-      return ::crc32_z(
-          ::crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef *>(data), size);
-    }
 
     class Writer
     {
@@ -169,7 +159,7 @@ namespace softgrain
 
     std::ostringstream header;
     header << format_line << w.bytes.size() << ' '
-           << crc32_of(w.bytes.data(), w.bytes.size()) << '\n';
+           << crc32(w.bytes.data(), w.bytes.size()) << '\n';
     return header.str() + w.bytes;
   }
 
@@ -214,7 +204,7 @@ namespace softgrain
     in.read(payload.data(), length);
     if (!in)
       fail("cannot be read");
-    if (crc32_of(payload.data(), payload.size()) != sum)
+    if (crc32(payload.data(), payload.size()) != sum)
       fail("the checksum does not hold (the file is damaged)");
 
     Reader                     r(payload, path);

@@ -1,8 +1,8 @@
+#include <softgrain/base/checksum.h>
 #include <softgrain/base/exceptions.h>
 #include <softgrain/base/interruption.h>
 #include <softgrain/io/checkpoint_file.h>
 
-#include <boost/crc.hpp>
 #include <boost/version.hpp>
 
 #include <algorithm>
@@ -35,14 +35,6 @@ namespace softgrain
       return "softgrain checkpoint format 1, state layout " +
              std::to_string(CheckpointFile::state_layout) + ", boost " +
              std::to_string(BOOST_VERSION) + "\n";
-    }
-
-    std::uint32_t
-    crc32(const std::string &bytes)
-    {
-      boost::crc_32_type crc;
-      crc.process_bytes(bytes.data(), bytes.size());
-      return crc.checksum();
     }
 
     /// open, write whole, fsync, close; false with errno on any failure
